@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
+#include <cstring>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -32,13 +34,23 @@ int potential_index(int count_x, int count_y, int count_z) {
     return -1;
 }
 
+namespace {
+// potential_index of every index quadruple (i, j, k, l), flattened as ((i 3 + j) 3 + k) 3 + l
+struct QuadrupleTable {
+    int index[81];
+    QuadrupleTable() {
+        for (int q = 0; q < 81; ++q) {
+            int count[3] = {0, 0, 0};
+            for (int digit = 0, rest = q; digit < 4; ++digit, rest /= 3) ++count[rest % 3];
+            index[q] = potential_index(count[0], count[1], count[2]);
+        }
+    }
+};
+const QuadrupleTable quadruple_table;
+}  // namespace
+
 double CuboidPotentials::psi_derivative(int i, int j, int k, int l) const {
-    int count[3] = {0, 0, 0};
-    ++count[i];
-    ++count[j];
-    ++count[k];
-    ++count[l];
-    return psi[static_cast<std::size_t>(potential_index(count[0], count[1], count[2]))];
+    return psi[static_cast<std::size_t>(quadruple_table.index[((i * 3 + j) * 3 + k) * 3 + l])];
 }
 
 double CuboidPotentials::phi_derivative(int i, int j) const {
@@ -286,13 +298,20 @@ void parallel_for(int count, int threads, const Body& body) {
     for (auto& w : workers) w.join();
 }
 
-// Index tables of the per-frequency combination.
-struct SpectralTables {
-    int psi_index[6][6];    // Psi,ikjl for output (i, k) and input (j, l)
-    int phi_psi[6][3];      // Phi,ab = (Psi,ab00 + Psi,ab11 + Psi,ab22) / 2
-    int phi_term_s[6][6];   // (s_il Phi,lk + s_kl Phi,li): the s component ...
-    int phi_term_phi[6][6]; // ... and the Phi component of each of the six products
-    SpectralTables() {
+// The per-frequency operator strain_c = sum_d M[c][d] s_d of terms (1) + (2):
+//   M[c][d] = -1/(8 pi (1 - nu)) [2 (1 - nu) sum A[c][d][p] Phi_p - w_d Psi_{c u d}],
+// A counting the products s_il Phi_lk + s_kl Phi_li of c = (i, k) that use s_d, w_d = 1 for a
+// normal and 2 for a shear component (s_jl and s_lj), Phi_p = (Psi_p00 + Psi_p11 + Psi_p22) / 2.
+// Every term of M[c][d] has the x (y) parity of the index multiset of c and d together, so at the
+// mirrored frequency -kx (-ky) M[c][d] changes sign with the parity of c times that of d.
+struct OperatorTables {
+    int psi_index[6][6];
+    int phi_psi[6][3];
+    int phi_terms[6][6];          // 0, 1 or 2 distinct Phi components in M[c][d]
+    int phi_component[6][6][2];
+    double phi_multiplicity[6][6][2];
+    bool odd_x[6], odd_y[6];      // component has an odd number of x (y) indices
+    OperatorTables() {
         static constexpr int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
         auto psi_of = [](int i, int j, int k, int l) {
             int count[3] = {0, 0, 0};
@@ -303,56 +322,112 @@ struct SpectralTables {
             return potential_index(count[0], count[1], count[2]);
         };
         for (int c = 0; c < 6; ++c) {
+            odd_x[c] = parity_count(c, 0) % 2 == 1;
+            odd_y[c] = parity_count(c, 1) % 2 == 1;
             const int i = pairs[c][0], k = pairs[c][1];
-            for (int d = 0; d < 6; ++d) psi_index[c][d] = psi_of(i, k, pairs[d][0], pairs[d][1]);
+            for (int d = 0; d < 6; ++d) {
+                psi_index[c][d] = psi_of(i, k, pairs[d][0], pairs[d][1]);
+                phi_terms[c][d] = 0;
+            }
             for (int m = 0; m < 3; ++m) phi_psi[c][m] = psi_of(i, k, m, m);
+            auto add = [&](int d, int p) {
+                for (int t = 0; t < phi_terms[c][d]; ++t)
+                    if (phi_component[c][d][t] == p) {
+                        phi_multiplicity[c][d][t] += 1.0;
+                        return;
+                    }
+                const int t = phi_terms[c][d]++;
+                phi_component[c][d][t] = p;
+                phi_multiplicity[c][d][t] = 1.0;
+            };
             for (int l = 0; l < 3; ++l) {
-                phi_term_s[c][l] = tensor_component(i, l);
-                phi_term_phi[c][l] = tensor_component(l, k);
-                phi_term_s[c][3 + l] = tensor_component(k, l);
-                phi_term_phi[c][3 + l] = tensor_component(l, i);
+                add(tensor_component(i, l), tensor_component(l, k));
+                add(tensor_component(k, l), tensor_component(l, i));
             }
         }
     }
 };
-const SpectralTables& spectral_tables() {
-    static const SpectralTables tables;
+const OperatorTables& operator_tables() {
+    static const OperatorTables tables;
     return tables;
+}
+
+// 64-bit fingerprint of the eigenstrain (FNV-1a over the words): a change of any single value
+// always changes it.
+std::uint64_t fingerprint(const TensorLayers& eigenstrain) {
+    std::uint64_t hash = 14695981039346656037ull;
+    auto mix = [&](std::uint64_t word) { hash = (hash ^ word) * 1099511628211ull; };
+    for (const auto& component : eigenstrain) {
+        mix(component.size());
+        for (const auto& layer : component) {
+            mix(static_cast<std::uint64_t>(layer.size()));
+            const double* data = layer.data();
+            for (Eigen::Index n = 0; n < layer.size(); ++n) {
+                std::uint64_t bits;
+                std::memcpy(&bits, data + n, sizeof bits);
+                mix(bits);
+            }
+        }
+    }
+    return hash;
 }
 
 }  // namespace
 
+// Layout. Source and result spectra use FFTW's r2c layout of the padded grid
+// (padded_x, padded_y, spectrum_z), z fastest. The sources occupy nx x ny columns only, so the
+// 3D transform is done one axis at a time and skips the zero parts: forward, r2c along z of the
+// nx x ny source columns, y of the x rows that hold a source, x of everything; backward, x of
+// everything, y of the nx target rows, c2r along z of the nx x ny target columns (about 0.6 of
+// the work of the full transforms). The real buffer holds the nx x ny columns only.
+// The Psi kernels are even or odd in x and y, so their spectra are too: only the quarter
+// kx <= nx, ky <= ny is stored, interleaved (15 values per frequency) for the combination.
 struct EigenstrainHalfSpace::Impl {
     Grid grid;
     int nz = 0;
     double dz = 0.0;
     double youngs_modulus = 0.0;
     double nu = 0.0;
-    int padded_x = 0, padded_y = 0, padded_z = 0;
-    std::size_t real_count = 0, complex_count = 0;        // 3D
-    std::size_t surface_real = 0, surface_complex = 0;    // 2D
-    fftw_plan forward = nullptr, backward = nullptr;      // 3D r2c / c2r
+    int padded_x = 0, padded_y = 0, padded_z = 0, spectrum_z = 0;
+    int quarter_x = 0, quarter_y = 0;
+    std::size_t complex_count = 0;  // padded_x * padded_y * spectrum_z
+    std::size_t row_complex = 0;    // padded_y * spectrum_z
+    std::size_t row_real = 0;       // ny * padded_z, rounded up to 32-byte blocks
+    std::size_t real_count = 0;     // padded_x * padded_y * padded_z (FFTW normalisation)
+    std::size_t surface_real = 0, surface_complex = 0;
+    fftw_plan z_forward = nullptr, y_forward = nullptr, x_forward = nullptr;
+    fftw_plan x_backward = nullptr, y_backward = nullptr, z_backward = nullptr;
     fftw_plan surface_forward = nullptr, surface_backward = nullptr;
-    std::vector<FftwArray<fftw_complex>> psi_spectra;     // 15
+    FftwArray<fftw_complex> psi_quarter;                  // [((qx quarter_y + qy) spectrum_z + kz) 15 + n]
     std::vector<FftwArray<fftw_complex>> source_spectra;  // 6 (s, then strain, in place)
-    FftwArray<double> real_buffer;
+    FftwArray<double> real_buffer;                        // nx rows of row_real
+    std::vector<char> row_used;
     std::vector<FftwArray<fftw_complex>> traction_spectra;      // [layer * 6 + component]
     std::vector<FftwArray<fftw_complex>> displacement_spectra;  // [layer * 6 + component]
     FftwArray<double> surface_real_buffer;
     FftwArray<fftw_complex> surface_spectrum;
-    FftwArray<fftw_complex> surface_accumulator;
+    FftwArray<fftw_complex> traction_accumulator, displacement_accumulator;
+    // p_s and the surface displacement of the last eigenstrain (the plasticity loop asks for both
+    // of the same state: they share the layer transforms)
+    bool surface_cached = false;
+    std::uint64_t surface_key = 0;
+    Field cached_pressure, cached_displacement;
 
-    std::size_t index3(int ix, int iy, int iz) const {
-        return (static_cast<std::size_t>(ix) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(iy)) *
-                   static_cast<std::size_t>(padded_z) +
-               static_cast<std::size_t>(iz);
+    std::size_t quarter_index(int qx, int qy, int kz) const {
+        return ((static_cast<std::size_t>(qx) * static_cast<std::size_t>(quarter_y) + static_cast<std::size_t>(qy)) *
+                    static_cast<std::size_t>(spectrum_z) +
+                static_cast<std::size_t>(kz)) *
+               15;
     }
 
+    void make_plans();
     void build_psi_spectra();
     void build_traction_spectra();
     void build_displacement_spectra(const PatchStressFunction& unit_pressure_stress);
-    // sum over layers and components of kernel * field, by 2D FFT, into `out`
-    void surface_sum(const TensorLayers& eigenstrain, const std::vector<FftwArray<fftw_complex>>& kernels, Field& out);
+    void surface_terms(const TensorLayers& eigenstrain);
+    void forward(int component, const TensorLayers& eigenstrain);
+    void combine();
+    void backward(int component, TensorLayers& strain);
     // stores the quadrant sample (di, dj >= 0) with the x/y parity of `component` into `samples`
     void store_quadrant(double* samples, int di, int dj, int component, double value) const;
 };
@@ -376,46 +451,79 @@ EigenstrainHalfSpace::EigenstrainHalfSpace(const Grid& grid, int layers, double 
     m.padded_y = 2 * grid.ny;
     // 2 nz sources (cuboids and mirrors) and nz targets: offsets -(nz-1) .. 2 nz - 1 (3 nz - 1 values)
     m.padded_z = 3 * layers;
+    m.spectrum_z = m.padded_z / 2 + 1;
+    m.quarter_x = grid.nx + 1;
+    m.quarter_y = grid.ny + 1;
+    m.row_complex = static_cast<std::size_t>(m.padded_y) * static_cast<std::size_t>(m.spectrum_z);
+    m.complex_count = static_cast<std::size_t>(m.padded_x) * m.row_complex;
+    m.row_real = (static_cast<std::size_t>(grid.ny) * static_cast<std::size_t>(m.padded_z) + 3) / 4 * 4;
     m.real_count = static_cast<std::size_t>(m.padded_x) * static_cast<std::size_t>(m.padded_y) *
                    static_cast<std::size_t>(m.padded_z);
-    m.complex_count = static_cast<std::size_t>(m.padded_x) * static_cast<std::size_t>(m.padded_y) *
-                      static_cast<std::size_t>(m.padded_z / 2 + 1);
     m.surface_real = static_cast<std::size_t>(m.padded_x) * static_cast<std::size_t>(m.padded_y);
     m.surface_complex = static_cast<std::size_t>(m.padded_x) * static_cast<std::size_t>(m.padded_y / 2 + 1);
+    m.row_used.assign(static_cast<std::size_t>(grid.nx), 0);
 
-    m.real_buffer = fftw_array<double>(m.real_count);
-    for (int c = 0; c < 6; ++c) m.source_spectra.push_back(fftw_array<fftw_complex>(m.complex_count));
+    // kernels first (their temporary full-size arrays are freed before the work arrays exist)
     m.surface_real_buffer = fftw_array<double>(m.surface_real);
     m.surface_spectrum = fftw_array<fftw_complex>(m.surface_complex);
-    m.surface_accumulator = fftw_array<fftw_complex>(m.surface_complex);
+    m.traction_accumulator = fftw_array<fftw_complex>(m.surface_complex);
+    m.displacement_accumulator = fftw_array<fftw_complex>(m.surface_complex);
     {
-        const int threads = std::max(1, transform_thread_count());
         std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-        static bool threads_ready = false;
-        if (threads > 1 && !threads_ready) threads_ready = fftw_init_threads() != 0;
-        if (threads_ready) fftw_plan_with_nthreads(threads);
-        m.forward = fftw_plan_dft_r2c_3d(m.padded_x, m.padded_y, m.padded_z, m.real_buffer.get(),
-                                         m.source_spectra[0].get(), FFTW_MEASURE);
-        m.backward = fftw_plan_dft_c2r_3d(m.padded_x, m.padded_y, m.padded_z, m.source_spectra[0].get(),
-                                          m.real_buffer.get(), FFTW_MEASURE);
         m.surface_forward = fftw_plan_dft_r2c_2d(m.padded_x, m.padded_y, m.surface_real_buffer.get(),
                                                  m.surface_spectrum.get(), FFTW_ESTIMATE);
         m.surface_backward = fftw_plan_dft_c2r_2d(m.padded_x, m.padded_y, m.surface_spectrum.get(),
                                                   m.surface_real_buffer.get(), FFTW_ESTIMATE);
-        if (threads_ready) fftw_plan_with_nthreads(1);
     }
-    if (!m.forward || !m.backward || !m.surface_forward || !m.surface_backward)
-        throw std::runtime_error("eigenstrain influence: FFTW could not plan");
+    if (!m.surface_forward || !m.surface_backward) throw std::runtime_error("eigenstrain influence: FFTW could not plan");
     m.build_psi_spectra();
     m.build_traction_spectra();
     m.build_displacement_spectra(unit_pressure_stress);
+
+    m.real_buffer = fftw_array<double>(static_cast<std::size_t>(grid.nx) * m.row_real);
+    for (int c = 0; c < 6; ++c) m.source_spectra.push_back(fftw_array<fftw_complex>(m.complex_count));
+    m.make_plans();
 }
 
 EigenstrainHalfSpace::~EigenstrainHalfSpace() {
     if (!impl_) return;
     std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-    for (fftw_plan plan : {impl_->forward, impl_->backward, impl_->surface_forward, impl_->surface_backward})
+    for (fftw_plan plan : {impl_->z_forward, impl_->y_forward, impl_->x_forward, impl_->x_backward, impl_->y_backward,
+                           impl_->z_backward, impl_->surface_forward, impl_->surface_backward})
         if (plan) fftw_destroy_plan(plan);
+}
+
+void EigenstrainHalfSpace::Impl::make_plans() {
+    // Row plans run on one thread each (rows are shared out between threads); the x transforms
+    // of the whole spectrum use FFTW's threads.
+    const int threads = std::max(1, transform_thread_count());
+    const auto row_complex_stride = static_cast<std::ptrdiff_t>(row_complex);
+    fftw_complex* spectrum = source_spectra[0].get();
+    double* real = real_buffer.get();
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    const fftw_iodim64 z_dim{padded_z, 1, 1};
+    const fftw_iodim64 z_columns_forward{grid.ny, padded_z, spectrum_z};
+    const fftw_iodim64 z_columns_backward{grid.ny, spectrum_z, padded_z};
+    const fftw_iodim64 y_dim{padded_y, spectrum_z, spectrum_z};
+    const fftw_iodim64 y_lines{spectrum_z, 1, 1};
+    const fftw_iodim64 x_dim{padded_x, row_complex_stride, row_complex_stride};
+    const fftw_iodim64 x_lines{row_complex_stride, 1, 1};
+    z_forward = fftw_plan_guru64_dft_r2c(1, &z_dim, 1, &z_columns_forward, real, spectrum, FFTW_MEASURE);
+    y_forward = fftw_plan_guru64_dft(1, &y_dim, 1, &y_lines, spectrum, spectrum, FFTW_FORWARD, FFTW_MEASURE);
+    y_backward = fftw_plan_guru64_dft(1, &y_dim, 1, &y_lines, spectrum, spectrum, FFTW_BACKWARD, FFTW_MEASURE);
+    z_backward = fftw_plan_guru64_dft_c2r(1, &z_dim, 1, &z_columns_backward, spectrum, real, FFTW_MEASURE);
+    if (threads > 1) fftw_plan_with_nthreads(threads);
+    x_forward = fftw_plan_guru64_dft(1, &x_dim, 1, &x_lines, spectrum, spectrum, FFTW_FORWARD, FFTW_MEASURE);
+    x_backward = fftw_plan_guru64_dft(1, &x_dim, 1, &x_lines, spectrum, spectrum, FFTW_BACKWARD, FFTW_MEASURE);
+    if (threads > 1) fftw_plan_with_nthreads(1);
+    if (!z_forward || !y_forward || !x_forward || !x_backward || !y_backward || !z_backward)
+        throw std::runtime_error("eigenstrain influence: FFTW could not plan");
+    // Row plans are executed on row offsets of the arrays they were planned on: these must keep
+    // the SIMD alignment of row 0.
+    if (grid.nx > 1 && (fftw_alignment_of(real + row_real) != fftw_alignment_of(real) ||
+                        fftw_alignment_of(reinterpret_cast<double*>(spectrum + row_complex)) !=
+                            fftw_alignment_of(reinterpret_cast<double*>(spectrum))))
+        throw std::logic_error("eigenstrain influence: row strides break the FFT alignment");
 }
 
 void EigenstrainHalfSpace::Impl::build_psi_spectra() {
@@ -423,39 +531,82 @@ void EigenstrainHalfSpace::Impl::build_psi_spectra() {
     const int ny = grid.ny;
     const double hx = 0.5 * grid.dx, hy = 0.5 * grid.dy, hz = 0.5 * dz;
     const auto& table = potential_table();
-    // Sample every kernel in one pass (the corner functions are shared); x and y parity of
-    // Psi,ijkl is (-1)^count, so only the quadrant di, dj >= 0 is evaluated.
+    // Sample every kernel on the quadrant di, dj >= 0 in one pass (the corner functions are
+    // shared); the x and y parity of Psi,ijkl is (-1)^count.
+    const std::size_t quadrant = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
+                                 static_cast<std::size_t>(padded_z);
+    auto quadrant_index = [&](int di, int dj, int iz) {
+        return (static_cast<std::size_t>(di) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(dj)) *
+                   static_cast<std::size_t>(padded_z) +
+               static_cast<std::size_t>(iz);
+    };
     std::vector<FftwArray<double>> samples;
     for (int n = 0; n < 15; ++n) {
-        samples.push_back(fftw_array<double>(real_count));
-        std::fill(samples.back().get(), samples.back().get() + real_count, 0.0);
+        samples.push_back(fftw_array<double>(quadrant));
+        std::fill(samples.back().get(), samples.back().get() + quadrant, 0.0);
     }
     parallel_for(nx, transform_thread_count(), [&](int di) {
         for (int dj = 0; dj < ny; ++dj)
             for (int offset = -(nz - 1); offset <= 2 * nz - 1; ++offset) {
                 const CuboidPotentials p = cuboid_potentials(di * grid.dx, dj * grid.dy, offset * dz, hx, hy, hz);
                 const int iz = (offset + padded_z) % padded_z;
+                for (int n = 0; n < 15; ++n)
+                    samples[static_cast<std::size_t>(n)][quadrant_index(di, dj, iz)] = p.psi[static_cast<std::size_t>(n)];
+            }
+    });
+    // Each kernel: mirrored into the full padded grid, transformed (one-off: estimated plan),
+    // and its quarter kept.
+    psi_quarter = fftw_array<fftw_complex>(static_cast<std::size_t>(quarter_x) * static_cast<std::size_t>(quarter_y) *
+                                           static_cast<std::size_t>(spectrum_z) * 15);
+    FftwArray<double> full = fftw_array<double>(real_count);
+    FftwArray<fftw_complex> spectrum = fftw_array<fftw_complex>(complex_count);
+    fftw_plan plan = nullptr;
+    {
+        const int threads = std::max(1, transform_thread_count());  // takes the planner lock itself
+        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+        if (threads > 1) fftw_plan_with_nthreads(threads);
+        plan = fftw_plan_dft_r2c_3d(padded_x, padded_y, padded_z, full.get(), spectrum.get(), FFTW_ESTIMATE);
+        if (threads > 1) fftw_plan_with_nthreads(1);
+    }
+    if (!plan) throw std::runtime_error("eigenstrain influence: FFTW could not plan");
+    const auto full_index = [&](int ix, int iy, int iz) {
+        return (static_cast<std::size_t>(ix) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(iy)) *
+                   static_cast<std::size_t>(padded_z) +
+               static_cast<std::size_t>(iz);
+    };
+    for (int n = 0; n < 15; ++n) {
+        std::fill(full.get(), full.get() + real_count, 0.0);
+        const double* sample = samples[static_cast<std::size_t>(n)].get();
+        const bool odd_x = table.counts[n][0] % 2 == 1, odd_y = table.counts[n][1] % 2 == 1;
+        for (int di = 0; di < nx; ++di)
+            for (int dj = 0; dj < ny; ++dj)
                 for (int sx = 0; sx < 2; ++sx) {
                     if (sx == 1 && di == 0) continue;
                     for (int sy = 0; sy < 2; ++sy) {
                         if (sy == 1 && dj == 0) continue;
+                        const double sign = ((sx == 1 && odd_x) != (sy == 1 && odd_y)) ? -1.0 : 1.0;
                         const int ix = sx == 0 ? di : padded_x - di;
                         const int iy = sy == 0 ? dj : padded_y - dj;
-                        for (int n = 0; n < 15; ++n) {
-                            const bool flip = ((sx == 1) && (table.counts[n][0] % 2 == 1)) !=
-                                              ((sy == 1) && (table.counts[n][1] % 2 == 1));
-                            samples[static_cast<std::size_t>(n)][index3(ix, iy, iz)] =
-                                flip ? -p.psi[static_cast<std::size_t>(n)] : p.psi[static_cast<std::size_t>(n)];
-                        }
+                        for (int iz = 0; iz < padded_z; ++iz)
+                            full[full_index(ix, iy, iz)] = sign * sample[quadrant_index(di, dj, iz)];
                     }
                 }
-            }
-    });
-    for (int n = 0; n < 15; ++n) {
-        psi_spectra.push_back(fftw_array<fftw_complex>(complex_count));
-        fftw_execute_dft_r2c(forward, samples[static_cast<std::size_t>(n)].get(), psi_spectra.back().get());
         samples[static_cast<std::size_t>(n)].reset();
+        fftw_execute_dft_r2c(plan, full.get(), spectrum.get());
+        for (int qx = 0; qx < quarter_x; ++qx)
+            for (int qy = 0; qy < quarter_y; ++qy)
+                for (int kz = 0; kz < spectrum_z; ++kz) {
+                    const std::size_t source =
+                        (static_cast<std::size_t>(qx) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(qy)) *
+                            static_cast<std::size_t>(spectrum_z) +
+                        static_cast<std::size_t>(kz);
+                    fftw_complex& target = psi_quarter[quarter_index(qx, qy, kz) + static_cast<std::size_t>(n)];
+                    target[0] = spectrum[source][0];
+                    target[1] = spectrum[source][1];
+                }
     }
+    std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    fftw_destroy_plan(plan);
 }
 
 void EigenstrainHalfSpace::Impl::build_traction_spectra() {
@@ -556,11 +707,12 @@ void EigenstrainHalfSpace::Impl::build_displacement_spectra(const PatchStressFun
     }
 }
 
-void EigenstrainHalfSpace::Impl::surface_sum(const TensorLayers& eigenstrain,
-                                             const std::vector<FftwArray<fftw_complex>>& kernels, Field& out) {
+void EigenstrainHalfSpace::Impl::surface_terms(const TensorLayers& eigenstrain) {
+    const std::uint64_t key = fingerprint(eigenstrain);
+    if (surface_cached && key == surface_key) return;
     const int nx = grid.nx, ny = grid.ny;
-    std::fill(reinterpret_cast<double*>(surface_accumulator.get()),
-              reinterpret_cast<double*>(surface_accumulator.get()) + 2 * surface_complex, 0.0);
+    for (fftw_complex* accumulator : {traction_accumulator.get(), displacement_accumulator.get()})
+        std::fill(reinterpret_cast<double*>(accumulator), reinterpret_cast<double*>(accumulator) + 2 * surface_complex, 0.0);
     for (int k = 0; k < nz; ++k)
         for (int c = 0; c < 6; ++c) {
             const auto& layer = eigenstrain[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
@@ -572,133 +724,229 @@ void EigenstrainHalfSpace::Impl::surface_sum(const TensorLayers& eigenstrain,
                     real[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(j)] =
                         layer(i, j);
             fftw_execute_dft_r2c(surface_forward, real, surface_spectrum.get());
-            const fftw_complex* kernel = kernels[static_cast<std::size_t>(k * 6 + c)].get();
+            const std::size_t kernel_index = static_cast<std::size_t>(k * 6 + c);
+            const fftw_complex* traction = traction_spectra[kernel_index].get();
+            const fftw_complex* displacement = displacement_spectra[kernel_index].get();
             for (std::size_t q = 0; q < surface_complex; ++q) {
-                surface_accumulator[q][0] += kernel[q][0] * surface_spectrum[q][0] - kernel[q][1] * surface_spectrum[q][1];
-                surface_accumulator[q][1] += kernel[q][0] * surface_spectrum[q][1] + kernel[q][1] * surface_spectrum[q][0];
+                const double sr = surface_spectrum[q][0], si = surface_spectrum[q][1];
+                traction_accumulator[q][0] += traction[q][0] * sr - traction[q][1] * si;
+                traction_accumulator[q][1] += traction[q][0] * si + traction[q][1] * sr;
+                displacement_accumulator[q][0] += displacement[q][0] * sr - displacement[q][1] * si;
+                displacement_accumulator[q][1] += displacement[q][0] * si + displacement[q][1] * sr;
             }
         }
-    fftw_execute_dft_c2r(surface_backward, surface_accumulator.get(), surface_real_buffer.get());
-    out.resize(nx, ny);
     const double normalisation = 1.0 / static_cast<double>(surface_real);
-    for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < ny; ++j)
-            out(i, j) = normalisation * surface_real_buffer[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) +
-                                                            static_cast<std::size_t>(j)];
+    auto inverse = [&](fftw_complex* accumulator, Field& out) {
+        fftw_execute_dft_c2r(surface_backward, accumulator, surface_real_buffer.get());
+        out.resize(nx, ny);
+        for (int i = 0; i < nx; ++i)
+            for (int j = 0; j < ny; ++j)
+                out(i, j) = normalisation * surface_real_buffer[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) +
+                                                                static_cast<std::size_t>(j)];
+    };
+    inverse(traction_accumulator.get(), cached_pressure);
+    inverse(displacement_accumulator.get(), cached_displacement);
+    surface_key = key;
+    surface_cached = true;
 }
 
 void EigenstrainHalfSpace::surface_displacement(const TensorLayers& eigenstrain, Field& displacement) {
-    impl_->surface_sum(eigenstrain, impl_->displacement_spectra, displacement);
+    impl_->surface_terms(eigenstrain);
+    displacement = impl_->cached_displacement;
+}
+
+void EigenstrainHalfSpace::Impl::forward(int component, const TensorLayers& eigenstrain) {
+    // s of the cuboids at z-index k + nz, of the mirrors at nz - 1 - k (e_xz, e_yz reflected)
+    const int nx = grid.nx, ny = grid.ny;
+    const double trace_factor = nu / (1.0 - 2.0 * nu);
+    const double mirror_sign = (component == 4 || component == 5) ? -1.0 : 1.0;
+    fftw_complex* spectrum = source_spectra[static_cast<std::size_t>(component)].get();
+    const auto& layers = eigenstrain[static_cast<std::size_t>(component)];
+    parallel_for(static_cast<int>(padded_x), std::max(1, transform_thread_count()), [&](int ix) {
+        fftw_complex* row = spectrum + static_cast<std::size_t>(ix) * row_complex;
+        if (ix >= nx || !row_used[static_cast<std::size_t>(ix)]) {
+            std::fill(reinterpret_cast<double*>(row), reinterpret_cast<double*>(row + row_complex), 0.0);
+            return;
+        }
+        double* real = real_buffer.get() + static_cast<std::size_t>(ix) * row_real;
+        for (int iy = 0; iy < ny; ++iy) {
+            double* column = real + static_cast<std::size_t>(iy) * static_cast<std::size_t>(padded_z);
+            for (int k = 0; k < nz; ++k) {
+                double s = layers[static_cast<std::size_t>(k)](ix, iy);
+                if (component < 3)
+                    s += trace_factor * (eigenstrain[0][static_cast<std::size_t>(k)](ix, iy) +
+                                         eigenstrain[1][static_cast<std::size_t>(k)](ix, iy) +
+                                         eigenstrain[2][static_cast<std::size_t>(k)](ix, iy));
+                column[k + nz] = s;
+                column[nz - 1 - k] = mirror_sign * s;
+            }
+            std::fill(column + 2 * nz, column + padded_z, 0.0);
+        }
+        fftw_execute_dft_r2c(z_forward, real, row);
+        std::fill(reinterpret_cast<double*>(row + static_cast<std::size_t>(ny) * static_cast<std::size_t>(spectrum_z)),
+                  reinterpret_cast<double*>(row + row_complex), 0.0);
+        fftw_execute_dft(y_forward, row, row);
+    });
+    fftw_execute_dft(x_forward, spectrum, spectrum);
+}
+
+void EigenstrainHalfSpace::Impl::combine() {
+    // strain = M s per frequency. For each stored quarter (qx, qy), M is built for all kz at once
+    // and applied to the (up to four) mirrored z lines; the loops over kz run over contiguous,
+    // split real/imaginary scratch so that they vectorise. A line is read completely before it is
+    // overwritten (in place).
+    const double factor = -1.0 / (8.0 * std::numbers::pi * (1.0 - nu)) / static_cast<double>(real_count);
+    const double phi_weight = 2.0 * (1.0 - nu);
+    const OperatorTables& tables = operator_tables();
+    const std::size_t lines = static_cast<std::size_t>(spectrum_z);
+    fftw_complex* s_spectra[6];
+    for (int c = 0; c < 6; ++c) s_spectra[c] = source_spectra[static_cast<std::size_t>(c)].get();
+    const int threads = std::max(1, std::min(transform_thread_count(), quarter_x));
+    std::vector<std::thread> workers;
+    auto work = [&](int first) {
+        // per-thread scratch, allocated once per call, not per line
+        std::vector<double> m_real(36 * lines), m_imag(36 * lines), phi_real(6 * lines), phi_imag(6 * lines);
+        std::vector<double> s_real(6 * lines), s_imag(6 * lines);
+        for (int qx = first; qx < quarter_x; qx += threads) {
+            const int mirrors_x[2] = {qx, padded_x - qx};
+            const int count_x = (qx == 0 || qx == grid.nx) ? 1 : 2;
+            for (int qy = 0; qy < quarter_y; ++qy) {
+                const fftw_complex* psi = psi_quarter.get() + quarter_index(qx, qy, 0);
+                for (int p = 0; p < 6; ++p) {
+                    const int* t = tables.phi_psi[p];
+                    double* pr = phi_real.data() + static_cast<std::size_t>(p) * lines;
+                    double* pi = phi_imag.data() + static_cast<std::size_t>(p) * lines;
+                    for (std::size_t kz = 0; kz < lines; ++kz) {
+                        const fftw_complex* v = psi + 15 * kz;
+                        pr[kz] = 0.5 * (v[t[0]][0] + v[t[1]][0] + v[t[2]][0]);
+                        pi[kz] = 0.5 * (v[t[0]][1] + v[t[1]][1] + v[t[2]][1]);
+                    }
+                }
+                for (int c = 0; c < 6; ++c)
+                    for (int d = 0; d < 6; ++d) {
+                        const double w = d < 3 ? 1.0 : 2.0;
+                        const int n = tables.psi_index[c][d];
+                        double* mr = m_real.data() + static_cast<std::size_t>(c * 6 + d) * lines;
+                        double* mi = m_imag.data() + static_cast<std::size_t>(c * 6 + d) * lines;
+                        for (std::size_t kz = 0; kz < lines; ++kz) {
+                            mr[kz] = -w * psi[15 * kz + static_cast<std::size_t>(n)][0];
+                            mi[kz] = -w * psi[15 * kz + static_cast<std::size_t>(n)][1];
+                        }
+                        for (int t = 0; t < tables.phi_terms[c][d]; ++t) {
+                            const std::size_t p = static_cast<std::size_t>(tables.phi_component[c][d][t]);
+                            const double weight = phi_weight * tables.phi_multiplicity[c][d][t];
+                            const double* pr = phi_real.data() + p * lines;
+                            const double* pi = phi_imag.data() + p * lines;
+                            for (std::size_t kz = 0; kz < lines; ++kz) {
+                                mr[kz] += weight * pr[kz];
+                                mi[kz] += weight * pi[kz];
+                            }
+                        }
+                        for (std::size_t kz = 0; kz < lines; ++kz) {
+                            mr[kz] *= factor;
+                            mi[kz] *= factor;
+                        }
+                    }
+                const int mirrors_y[2] = {qy, padded_y - qy};
+                const int count_y = (qy == 0 || qy == grid.ny) ? 1 : 2;
+                for (int a = 0; a < count_x; ++a)
+                    for (int b = 0; b < count_y; ++b) {
+                        const std::size_t base =
+                            (static_cast<std::size_t>(mirrors_x[a]) * static_cast<std::size_t>(padded_y) +
+                             static_cast<std::size_t>(mirrors_y[b])) *
+                            lines;
+                        double sign[6];
+                        for (int d = 0; d < 6; ++d) {
+                            sign[d] = ((a == 1 && tables.odd_x[d]) != (b == 1 && tables.odd_y[d])) ? -1.0 : 1.0;
+                            const fftw_complex* line = s_spectra[d] + base;
+                            double* sr = s_real.data() + static_cast<std::size_t>(d) * lines;
+                            double* si = s_imag.data() + static_cast<std::size_t>(d) * lines;
+                            for (std::size_t kz = 0; kz < lines; ++kz) {
+                                sr[kz] = sign[d] * line[kz][0];
+                                si[kz] = sign[d] * line[kz][1];
+                            }
+                        }
+                        for (int c = 0; c < 6; ++c) {
+                            fftw_complex* line = s_spectra[c] + base;
+                            for (std::size_t kz = 0; kz < lines; ++kz) {
+                                line[kz][0] = 0.0;
+                                line[kz][1] = 0.0;
+                            }
+                            for (int d = 0; d < 6; ++d) {
+                                const double* mr = m_real.data() + static_cast<std::size_t>(c * 6 + d) * lines;
+                                const double* mi = m_imag.data() + static_cast<std::size_t>(c * 6 + d) * lines;
+                                const double* sr = s_real.data() + static_cast<std::size_t>(d) * lines;
+                                const double* si = s_imag.data() + static_cast<std::size_t>(d) * lines;
+                                for (std::size_t kz = 0; kz < lines; ++kz) {
+                                    line[kz][0] += mr[kz] * sr[kz] - mi[kz] * si[kz];
+                                    line[kz][1] += mr[kz] * si[kz] + mi[kz] * sr[kz];
+                                }
+                            }
+                            if (sign[c] < 0.0)
+                                for (std::size_t kz = 0; kz < lines; ++kz) {
+                                    line[kz][0] = -line[kz][0];
+                                    line[kz][1] = -line[kz][1];
+                                }
+                        }
+                    }
+            }
+        }
+    };
+    for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
+    work(0);
+    for (auto& w : workers) w.join();
+}
+
+void EigenstrainHalfSpace::Impl::backward(int component, TensorLayers& strain) {
+    const int nx = grid.nx, ny = grid.ny;
+    fftw_complex* spectrum = source_spectra[static_cast<std::size_t>(component)].get();
+    fftw_execute_dft(x_backward, spectrum, spectrum);
+    auto& out = strain[static_cast<std::size_t>(component)];
+    parallel_for(nx, std::max(1, transform_thread_count()), [&](int ix) {
+        fftw_complex* row = spectrum + static_cast<std::size_t>(ix) * row_complex;
+        double* real = real_buffer.get() + static_cast<std::size_t>(ix) * row_real;
+        fftw_execute_dft(y_backward, row, row);
+        fftw_execute_dft_c2r(z_backward, row, real);
+        for (int t = 0; t < nz; ++t) {
+            Field& layer = out[static_cast<std::size_t>(t)];
+            for (int iy = 0; iy < ny; ++iy)
+                layer(ix, iy) = real[static_cast<std::size_t>(iy) * static_cast<std::size_t>(padded_z) +
+                                     static_cast<std::size_t>(t + nz)];
+        }
+    });
 }
 
 void EigenstrainHalfSpace::apply(const TensorLayers& eigenstrain, TensorLayers& stress, Field& surface_pressure) {
     Impl& m = *impl_;
     const int nx = m.grid.nx, ny = m.grid.ny, nz = m.nz;
     const double nu = m.nu;
-    for (int c = 0; c < 6; ++c)
-        if (eigenstrain[static_cast<std::size_t>(c)].size() != static_cast<std::size_t>(nz))
-            throw std::invalid_argument("eigenstrain layers do not match the influence grid");
-
-    // --- terms (1) + (2): s of the cuboids at z-index k + nz, of the mirrors at nz - 1 - k
-    const double trace_factor = nu / (1.0 - 2.0 * nu);
     for (int c = 0; c < 6; ++c) {
-        double* real = m.real_buffer.get();
-        std::fill(real, real + m.real_count, 0.0);
-        const double mirror_sign = (c == 4 || c == 5) ? -1.0 : 1.0;
-        for (int k = 0; k < nz; ++k) {
-            const auto& layer = eigenstrain[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
+        const auto& component = eigenstrain[static_cast<std::size_t>(c)];
+        if (component.size() != static_cast<std::size_t>(nz))
+            throw std::invalid_argument("eigenstrain layers do not match the influence grid");
+        for (const auto& layer : component)
+            if (layer.rows() != nx || layer.cols() != ny)
+                throw std::invalid_argument("eigenstrain layers do not match the influence grid");
+    }
+    // rows of the grid that hold any eigenstrain (a plastic zone is usually a small part of it)
+    std::fill(m.row_used.begin(), m.row_used.end(), 0);
+    for (const auto& component : eigenstrain)
+        for (const auto& layer : component)
             for (int i = 0; i < nx; ++i)
-                for (int j = 0; j < ny; ++j) {
-                    double s = layer(i, j);
-                    if (c < 3) {
-                        const double trace = eigenstrain[0][static_cast<std::size_t>(k)](i, j) +
-                                             eigenstrain[1][static_cast<std::size_t>(k)](i, j) +
-                                             eigenstrain[2][static_cast<std::size_t>(k)](i, j);
-                        s += trace_factor * trace;
-                    }
-                    real[m.index3(i, j, k + nz)] = s;
-                    real[m.index3(i, j, nz - 1 - k)] = mirror_sign * s;
-                }
-        }
-        fftw_execute_dft_r2c(m.forward, real, m.source_spectra[static_cast<std::size_t>(c)].get());
-    }
+                if (!m.row_used[static_cast<std::size_t>(i)] && !layer.row(i).isZero(0.0)) m.row_used[static_cast<std::size_t>(i)] = 1;
 
-    // strain_ik = -1/(8 pi (1-nu)) [2 (1-nu) (s_il Phi,lk + s_kl Phi,li) - s_jl Psi,ijlk], per frequency
-    const double factor = -1.0 / (8.0 * std::numbers::pi * (1.0 - nu)) / static_cast<double>(m.real_count);
-    const double phi_weight = 2.0 * (1.0 - nu);
-    const SpectralTables& tables = spectral_tables();
-    auto combine = [&](std::size_t begin, std::size_t end) {
-        const fftw_complex* psi_spectra[15];
-        for (int n = 0; n < 15; ++n) psi_spectra[n] = m.psi_spectra[static_cast<std::size_t>(n)].get();
-        fftw_complex* s_spectra[6];
-        for (int c = 0; c < 6; ++c) s_spectra[c] = m.source_spectra[static_cast<std::size_t>(c)].get();
-        for (std::size_t q = begin; q < end; ++q) {
-            double pr[15], pim[15];
-            for (int n = 0; n < 15; ++n) {
-                pr[n] = psi_spectra[n][q][0];
-                pim[n] = psi_spectra[n][q][1];
-            }
-            double sr[6], si[6];
-            for (int c = 0; c < 6; ++c) {
-                sr[c] = s_spectra[c][q][0];
-                si[c] = s_spectra[c][q][1];
-            }
-            double phr[6], phi[6];
-            for (int c = 0; c < 6; ++c) {
-                const int* t = tables.phi_psi[c];
-                phr[c] = 0.5 * (pr[t[0]] + pr[t[1]] + pr[t[2]]);
-                phi[c] = 0.5 * (pim[t[0]] + pim[t[1]] + pim[t[2]]);
-            }
-            for (int c = 0; c < 6; ++c) {
-                double ar = 0.0, ai = 0.0;
-                for (int t = 0; t < 6; ++t) {
-                    const int a = tables.phi_term_s[c][t], b = tables.phi_term_phi[c][t];
-                    ar += sr[a] * phr[b] - si[a] * phi[b];
-                    ai += sr[a] * phi[b] + si[a] * phr[b];
-                }
-                double br = 0.0, bi = 0.0;
-                for (int d = 0; d < 6; ++d) {
-                    const int n = tables.psi_index[c][d];
-                    const double w = d < 3 ? 1.0 : 2.0;
-                    br += w * (sr[d] * pr[n] - si[d] * pim[n]);
-                    bi += w * (sr[d] * pim[n] + si[d] * pr[n]);
-                }
-                // inputs were read into locals: the in-place write is safe
-                s_spectra[c][q][0] = factor * (phi_weight * ar - br);
-                s_spectra[c][q][1] = factor * (phi_weight * ai - bi);
-            }
-        }
-    };
-    const int threads = std::max(1, transform_thread_count());
-    if (threads == 1) {
-        combine(0, m.complex_count);
-    } else {
-        std::vector<std::thread> workers;
-        const std::size_t chunk = (m.complex_count + static_cast<std::size_t>(threads) - 1) / static_cast<std::size_t>(threads);
-        for (int t = 1; t < threads; ++t) {
-            const std::size_t begin = std::min(m.complex_count, chunk * static_cast<std::size_t>(t));
-            const std::size_t end = std::min(m.complex_count, begin + chunk);
-            workers.emplace_back(combine, begin, end);
-        }
-        combine(0, std::min(chunk, m.complex_count));
-        for (auto& w : workers) w.join();
-    }
-
-    const double two_mu = m.youngs_modulus / (1.0 + nu);
     for (int c = 0; c < 6; ++c) {
         auto& out = stress[static_cast<std::size_t>(c)];
         out.resize(static_cast<std::size_t>(nz));
         for (auto& layer : out) layer.resize(nx, ny);
     }
+    for (int c = 0; c < 6; ++c) m.forward(c, eigenstrain);
+    m.combine();
     TensorLayers& strain = stress;  // strain first, then converted to stress in place
-    for (int c = 0; c < 6; ++c) {
-        fftw_execute_dft_c2r(m.backward, m.source_spectra[static_cast<std::size_t>(c)].get(), m.real_buffer.get());
-        for (int t = 0; t < nz; ++t)
-            for (int i = 0; i < nx; ++i)
-                for (int j = 0; j < ny; ++j)
-                    strain[static_cast<std::size_t>(c)][static_cast<std::size_t>(t)](i, j) =
-                        m.real_buffer[m.index3(i, j, t + nz)];
-    }
+    for (int c = 0; c < 6; ++c) m.backward(c, strain);
+
+    const double trace_factor = nu / (1.0 - 2.0 * nu);
+    const double two_mu = m.youngs_modulus / (1.0 + nu);
     for (int t = 0; t < nz; ++t)
         for (int i = 0; i < nx; ++i)
             for (int j = 0; j < ny; ++j) {
@@ -714,8 +962,9 @@ void EigenstrainHalfSpace::apply(const TensorLayers& eigenstrain, TensorLayers& 
                         two_mu * (elastic[static_cast<std::size_t>(c)] + (c < 3 ? trace_term : 0.0));
             }
 
-    // --- surface pressure p_s = sum over layers and components of T_{k,c} * e_{k,c}
-    m.surface_sum(eigenstrain, m.traction_spectra, surface_pressure);
+    // surface pressure p_s = sum over layers and components of T_{k,c} * e_{k,c}
+    m.surface_terms(eigenstrain);
+    surface_pressure = m.cached_pressure;
 }
 
 const Grid& EigenstrainHalfSpace::grid() const { return impl_->grid; }
@@ -724,9 +973,12 @@ double EigenstrainHalfSpace::layer_thickness() const { return impl_->dz; }
 
 std::size_t EigenstrainHalfSpace::memory_bytes() const {
     const Impl& m = *impl_;
-    return (15 + 6) * m.complex_count * sizeof(fftw_complex) + m.real_count * sizeof(double) +
-           (m.traction_spectra.size() + m.displacement_spectra.size() + 2) * m.surface_complex * sizeof(fftw_complex) +
-           m.surface_real * sizeof(double);
+    const std::size_t psi = static_cast<std::size_t>(m.quarter_x) * static_cast<std::size_t>(m.quarter_y) *
+                            static_cast<std::size_t>(m.spectrum_z) * 15 * sizeof(fftw_complex);
+    return psi + 6 * m.complex_count * sizeof(fftw_complex) +
+           static_cast<std::size_t>(m.grid.nx) * m.row_real * sizeof(double) +
+           (m.traction_spectra.size() + m.displacement_spectra.size() + 3) * m.surface_complex * sizeof(fftw_complex) +
+           m.surface_real * sizeof(double) + 2 * m.grid.size() * sizeof(double);
 }
 
 }  // namespace tribosim::numerics

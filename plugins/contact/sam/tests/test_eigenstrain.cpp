@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "tribosim/numerics/convolution.hpp"
 #include "tribosim/numerics/eigenstrain.hpp"
 #include "tribosim/numerics/love_stress.hpp"
 
@@ -459,4 +460,66 @@ TEST_CASE("half-space: the Boussinesq part removes the normal traction at the su
     CHECK(after < 0.15 * before);
     // shear tractions vanish by the mirror symmetry already
     CHECK(std::abs(full[4][0](16, 16)) < 0.15 * before);
+}
+
+TEST_CASE("half-space engine: two threads give the result of one, and the surface terms follow the state") {
+    // the row-wise transforms, the threaded quarter-spectrum combination and the cache of the
+    // surface terms must not change any result
+    const double youngs = 210e9, nu = 0.3;
+    const Grid grid{9, 7, 1e-6, 1.1e-6, Boundary::non_periodic};
+    const int layers = 5;
+    const double dz = 0.9e-6;
+    const PatchStressFunction patch = gauss_patch_stress(0.5 * grid.dx, 0.5 * grid.dy, nu);
+    TensorLayers eigenstrain = zero_tensor_layers(grid, layers);
+    // sources in rows 1, 3 and 6 only (the other rows are skipped by the forward transform)
+    const int rows[] = {1, 3, 6};
+    for (int k = 0; k < layers; ++k)
+        for (int r : rows)
+            for (int j = 0; j < grid.ny; ++j)
+                for (int c = 0; c < 6; ++c)
+                    eigenstrain[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)](r, j) =
+                        1e-3 * std::sin(1.0 + c + 2.0 * k + 3.0 * r + 5.0 * j);
+
+    TensorLayers stress_one, stress_two;
+    Field pressure_one, pressure_two, displacement_one, displacement_two;
+    set_transform_threads(1);
+    {
+        EigenstrainHalfSpace engine(grid, layers, dz, youngs, nu, patch);
+        engine.apply(eigenstrain, stress_one, pressure_one);
+        engine.surface_displacement(eigenstrain, displacement_one);
+    }
+    set_transform_threads(2);
+    EigenstrainHalfSpace engine(grid, layers, dz, youngs, nu, patch);
+    engine.surface_displacement(eigenstrain, displacement_two);
+    engine.apply(eigenstrain, stress_two, pressure_two);
+    set_transform_threads(1);
+
+    double scale = 0.0, difference = 0.0;
+    for (int c = 0; c < 6; ++c)
+        for (int k = 0; k < layers; ++k) {
+            const Field& one = stress_one[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
+            const Field& two = stress_two[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
+            scale = std::max(scale, one.abs().maxCoeff());
+            difference = std::max(difference, (one - two).abs().maxCoeff());
+        }
+    CHECK(scale > 1e6);
+    CHECK(difference <= 1e-12 * scale);
+    CHECK((pressure_one - pressure_two).abs().maxCoeff() <= 1e-12 * pressure_one.abs().maxCoeff());
+    CHECK((displacement_one - displacement_two).abs().maxCoeff() <= 1e-12 * displacement_one.abs().maxCoeff());
+
+    // a changed state gives new surface terms (not the kept ones), equal to a fresh engine's
+    eigenstrain[2][1](3, 2) += 2e-3;
+    Field pressure_changed, displacement_changed;
+    TensorLayers stress_changed;
+    engine.apply(eigenstrain, stress_changed, pressure_changed);
+    engine.surface_displacement(eigenstrain, displacement_changed);
+    CHECK((pressure_changed - pressure_two).abs().maxCoeff() > 1e-3 * pressure_two.abs().maxCoeff());
+    CHECK((displacement_changed - displacement_two).abs().maxCoeff() > 1e-3 * displacement_two.abs().maxCoeff());
+    EigenstrainHalfSpace fresh(grid, layers, dz, youngs, nu, patch);
+    Field pressure_fresh, displacement_fresh;
+    TensorLayers stress_fresh;
+    fresh.surface_displacement(eigenstrain, displacement_fresh);
+    fresh.apply(eigenstrain, stress_fresh, pressure_fresh);
+    CHECK((pressure_changed - pressure_fresh).abs().maxCoeff() <= 1e-12 * pressure_fresh.abs().maxCoeff());
+    CHECK((displacement_changed - displacement_fresh).abs().maxCoeff() <= 1e-12 * displacement_fresh.abs().maxCoeff());
 }

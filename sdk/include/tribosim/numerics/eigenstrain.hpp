@@ -82,6 +82,8 @@ using PatchStressFunction = std::function<SymmetricTensor(double x, double y, do
 // of the stress of unit pressure on A contracted with the unit eigenstrain, so it needs the
 // patch stress and no truncated intermediate surface pressure (p_s decays only as R^-3, and its
 // 1/R displacement would feel the grid edge).
+// The surface pressure and displacement of the last eigenstrain are kept: asking for both of
+// the same state (as the plasticity loop does) transforms its layers once.
 // Non-periodic grids only.
 class EigenstrainHalfSpace {
 public:
