@@ -6,6 +6,8 @@
 // Reports time per plastic iteration and per contact solve, and memory per volume element.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <string>
 #include <numbers>
 
 #include "bench.hpp"
@@ -24,6 +26,9 @@ int bench_sam(const tribosim::bench::Options& options) {
     const double mu = options.number("friction", 0.0);
     const bool nested = options.flag("nested");
     const int threads = static_cast<int>(options.integer("threads", 2));
+    // FFTW wisdom as the CLI keeps it: with it, the setup is the kernel sampling, not planning
+    const std::string wisdom = options.text("wisdom", default_wisdom_path());
+    const bool wisdom_loaded = import_wisdom(wisdom);
     set_transform_threads(threads);
     const double youngs = 210e9, nu = 0.3, radius = 0.5e-3, pi = std::numbers::pi;
     const SwiftHardening swift;
@@ -57,6 +62,9 @@ int bench_sam(const tribosim::bench::Options& options) {
     const SamResult result = solver.solve(separation, 0.0, load, settings, state, pressure);
     const double t2 = bench::now_seconds();
     const double cells = static_cast<double>(n) * n * layers;
+    std::error_code ignored;
+    std::filesystem::create_directories(std::filesystem::path(wisdom).parent_path(), ignored);
+    const bool wisdom_saved = export_wisdom(wisdom);
     const int passes = std::max(1, result.plastic_iterations);
     std::printf(
         "{\"benchmark\": \"sam\", \"size\": %d, \"depth\": %d, \"load_factor\": %g, \"load\": %.6g, \"steps\": %d, "
@@ -66,14 +74,15 @@ int bench_sam(const tribosim::bench::Options& options) {
         "\"seconds_per_contact_solve\": %.4g, \"memory_bytes\": %zu, \"bytes_per_volume_element\": %.1f, "
         "\"peak_memory_bytes\": %lld, \"max_equivalent_plastic_strain\": %.6g, \"depth_max_over_a\": %.4f, "
         "\"residual_depth\": %.6g, \"max_pressure_over_yield\": %.5g, \"mean_pressure_over_yield\": %.5g, "
-        "\"contact_radius_hertz\": %.6g}\n",
+        "\"contact_radius_hertz\": %.6g, \"wisdom_loaded\": %s, \"wisdom_saved\": %s}\n",
         n, layers, factor, load, steps, threads, nested ? "true" : "false", mu, result.converged ? "true" : "false",
         result.failure.c_str(), t1 - t0, t2 - t1, t2 - t0, result.plastic_iterations, result.contact_iterations,
         solver.plastic_seconds() / passes, solver.contact_seconds() / std::max(1, result.contact_iterations),
         solver.memory_bytes(), solver.memory_bytes() / cells, bench::peak_memory_bytes(),
         result.max_equivalent_plastic_strain, result.depth_of_max / a, result.residual_depth,
         pressure.maxCoeff() / yield,
-        result.contact.load / (static_cast<double>(result.contact.contact_points) * grid.cell_area()) / yield, a);
+        result.contact.load / (static_cast<double>(result.contact.contact_points) * grid.cell_area()) / yield, a,
+        wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false");
     return 0;
 }
 
