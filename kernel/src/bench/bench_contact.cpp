@@ -1,7 +1,9 @@
 // `tribosim bench contact --size N [--threads T] [--tolerance 1e-8] [--seed 1] [--wisdom PATH]
-// [--coarse-to-fine] --json`: the Polonsky-Keer solver on a reproducible Gaussian rough surface
-// (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure, steel on steel),
-// against one bare FFT convolution of the same size made with the same plans.
+// [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
+// rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure,
+// steel on steel), against one bare FFT convolution of the same size made with the same plans,
+// and against a textbook Polonsky-Keer loop on the same surface (plain_*; max |dp| / max p
+// between the two converged pressures in plain_max_pressure_difference).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +22,93 @@ using namespace tribosim;
 using namespace tribosim::numerics;
 using tribosim::bench::now_seconds;
 
+
+// The textbook single-loop conjugate gradient of Polonsky & Keer (1999), load control, no
+// hardness, as the reference for the solver's iteration count: every iteration recomputes
+// u = K * p and convolves the direction (two convolutions), the contact set is {p > 0}, and
+// it stops on the solver's rule dx dy sum |p - p_old| / F <= tolerance. Gap g = h + u - mean.
+struct PlainResult {
+    bool converged = false;
+    int iterations = 0;
+    int convolutions = 0;
+};
+
+PlainResult plain_polonsky_keer(Convolution& convolution, const KernelSpectrum& kernel, const Field& separation,
+                                double pressure_sum, double tolerance, int max_iterations, Field& pressure) {
+    const Eigen::Index n = separation.size();
+    const double* h = separation.data();
+    Field displacement(separation.rows(), separation.cols()), gap = displacement, response = displacement;
+    Field direction = Field::Zero(separation.rows(), separation.cols());
+    Field previous = displacement;
+    pressure.setConstant(pressure_sum / static_cast<double>(n));
+    double* p = pressure.data();
+    double* u = displacement.data();
+    double* g = gap.data();
+    double* t = direction.data();
+    double* r = response.data();
+    double G_old = 1.0;
+    bool conjugate = false;  // delta of the paper: 0 on the first step and after nodes entered
+    PlainResult result;
+    for (int iteration = 1; iteration <= max_iterations; ++iteration) {
+        result.iterations = iteration;
+        convolution.input() = pressure;
+        displacement = convolution.transform(kernel);
+        ++result.convolutions;
+        // gap relative to its mean over the contact set, G
+        double gap_sum = 0.0;
+        long contact = 0;
+        for (Eigen::Index c = 0; c < n; ++c)
+            if (p[c] > 0.0) {
+                gap_sum += h[c] + u[c];
+                ++contact;
+            }
+        const double gap_mean = gap_sum / static_cast<double>(contact);
+        double G = 0.0;
+        for (Eigen::Index c = 0; c < n; ++c) {
+            g[c] = h[c] + u[c] - gap_mean;
+            if (p[c] > 0.0) G += g[c] * g[c];
+        }
+        // conjugate direction on the contact set
+        const double factor = conjugate ? G / G_old : 0.0;
+        G_old = G;
+        for (Eigen::Index c = 0; c < n; ++c) t[c] = p[c] > 0.0 ? g[c] + factor * t[c] : 0.0;
+        // r = K * t minus its contact-set mean, step length
+        convolution.input() = direction;
+        response = convolution.transform(kernel);
+        ++result.convolutions;
+        double response_sum = 0.0;
+        for (Eigen::Index c = 0; c < n; ++c)
+            if (p[c] > 0.0) response_sum += r[c];
+        const double response_mean = response_sum / static_cast<double>(contact);
+        double gap_direction = 0.0, response_direction = 0.0;
+        for (Eigen::Index c = 0; c < n; ++c)
+            if (p[c] > 0.0) {
+                gap_direction += g[c] * t[c];
+                response_direction += (r[c] - response_mean) * t[c];
+            }
+        const double tau = gap_direction / response_direction;
+        // step, projection on p >= 0, overlapping nodes enter with the gap step
+        previous = pressure;
+        for (Eigen::Index c = 0; c < n; ++c)
+            if (p[c] > 0.0) p[c] = std::max(0.0, p[c] - tau * t[c]);
+        long entered = 0;
+        for (Eigen::Index c = 0; c < n; ++c)
+            if (p[c] == 0.0 && g[c] < 0.0) {
+                p[c] = -tau * g[c];
+                ++entered;
+            }
+        conjugate = entered == 0;
+        // load balance and the stopping rule
+        pressure *= pressure_sum / pressure.sum();
+        const double change = (pressure - previous).abs().sum() / pressure_sum;
+        if (!std::isfinite(change)) break;
+        if (change <= tolerance) {
+            result.converged = true;
+            break;
+        }
+    }
+    return result;
+}
 
 // 2x2 cell means: the surface on a twice coarser grid
 Field coarsen(const Field& fine) {
@@ -99,6 +188,18 @@ int bench_contact(const tribosim::bench::Options& options) {
     const double convolutions_per_iteration = static_cast<double>(cold.convolutions) / std::max(1, cold.iterations);
     const double overhead_ratio = seconds_per_iteration / (convolutions_per_iteration * fft_convolution_seconds);
 
+    // the textbook loop on the same surface, tolerance, plans and kernel
+    PlainResult plain;
+    double plain_seconds = 0.0, plain_difference = -1.0;
+    if (!options.flag("no-plain")) {
+        Field plain_pressure = grid.zeros();
+        start = now_seconds();
+        plain = plain_polonsky_keer(convolution, solver.normal_kernel(), separation, settings.load / grid.cell_area(),
+                                    tolerance, settings.max_iterations, plain_pressure);
+        plain_seconds = now_seconds() - start;
+        plain_difference = (plain_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
+    }
+
     std::string coarse_to_fine = "null";
     if (options.flag("coarse-to-fine") && n % 2 == 0) {
         // solve on the twice coarser grid, inject the pressure, warm-start the fine solve
@@ -138,11 +239,14 @@ int bench_contact(const tribosim::bench::Options& options) {
         "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"overhead_ratio\": %.4f, "
         "\"setup_seconds\": %.6g, \"peak_memory_bytes\": %lld, \"baseline_memory_bytes\": %lld, \"bytes_per_point\": %.1f, "
         "\"contact_fraction\": %.4f, \"warm_start_iterations\": %d, \"warm_start_seconds\": %.6g, "
-        "\"warm_start_load_change\": 0.01, \"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
+        "\"warm_start_load_change\": 0.01, \"plain_iterations\": %d, \"plain_converged\": %s, "
+        "\"plain_seconds\": %.6g, \"plain_convolutions\": %d, \"plain_max_pressure_difference\": %.3e, "
+        "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
         n, threads, tolerance, cold.converged ? "true" : "false", cold.iterations, cold.residual, seconds,
         seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, overhead_ratio, setup_seconds,
         peak_memory, baseline_memory, static_cast<double>(peak_memory - baseline_memory) / grid.size(),
-        static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds,
+        static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds, plain.iterations,
+        plain.converged ? "true" : "false", plain_seconds, plain.convolutions, plain_difference,
         wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false", coarse_to_fine.c_str());
     return cold.converged ? 0 : 3;
 }
