@@ -1,6 +1,7 @@
 #include "tribosim/numerics/polonsky_keer.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -56,6 +57,16 @@ inline Trial trial_pressure(double p, double t, double g, const Step& step) {
     return {value, entered, entered || clipped};
 }
 
+// The pressure trial_pressure gives, without the flags and without branches (the hot passes
+// use it): p is 0, free or H, and t = 0 off the free set, so every case is p - tau t - step g
+// clamped to [0, H], with the gap step only at the bounds.
+inline double trial_value(double p, double t, double g, bool free, const Step& step) {
+    const double bound_step = static_cast<double>(!free) * step.tau_overlap;
+    return std::min(step.hardness, std::max(0.0, p - step.tau_cg * t - bound_step * g));
+}
+
+inline bool is_free(double p, double H) { return (p > 0.0) & (p < H); }
+
 // Sums over the free nodes of g - reference (shifted sums keep G accurate near convergence).
 struct GapSums {
     long free = 0;
@@ -65,6 +76,13 @@ struct GapSums {
         ++free;
         sum += shifted;
         sum_squares += shifted * shifted;
+    }
+    // add(shifted) when `counted`, without a branch
+    void add_if(bool counted, double shifted) {
+        const double weight = static_cast<double>(counted);
+        free += counted;
+        sum += weight * shifted;
+        sum_squares += weight * shifted * shifted;
     }
 };
 
@@ -79,6 +97,9 @@ PolonskyKeerSolver::PolonskyKeerSolver(const Grid& grid, const ElasticPair& mate
     normal_kernel_ = normal_displacement_spectrum(convolution_, composite_modulus_);
     displacement_ = grid.zeros();
     direction_ = grid.zeros();
+    // indices are 32-bit; a larger grid lists none and always takes the pass
+    if (grid.size() <= std::numeric_limits<std::uint32_t>::max())
+        leaving_candidates_.resize(std::max<std::size_t>(64, grid.size() / 16));
 }
 
 void PolonskyKeerSolver::full_displacement(const Field& pressure) {
@@ -262,6 +283,8 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
     const int refresh_interval = 50;  // recompute u = K * p at least this often (rounding drift)
     int since_refresh = 0;
     double tau_previous = 1.0 / self_compliance_;
+    const bool finite_hardness = std::isfinite(H);
+    const double clip_window_factor = 4.0;
 
     for (int iteration = 1; iteration <= settings.max_iterations; ++iteration) {
         result.iterations = iteration;
@@ -279,8 +302,22 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         const double direction_factor = (!reset_direction && G_old > 0.0) ? G / G_old : 0.0;  // B-8
         G_old = G;
 
-        // conjugate direction (B-8, B-9), written to the transform buffer at the same time
-        double gap_direction = 0.0, direction_sum = 0.0;
+        // conjugate direction (B-8, B-9), written to the transform buffer at the same time, and
+        // what the step needs to know without another pass: the free-set pressure sum, the
+        // overlapping nodes that will enter (B-16) and the smallest steps at which a free node
+        // would reach a bound
+        double gap_direction = 0.0, direction_sum = 0.0, free_pressure_sum = 0.0;
+        double overlap_sum = 0.0, overlap_max = 0.0;  // of -g over p = 0, g < 0
+        long overlapping = 0;
+        bool any_capped_before = false;
+        // free nodes that a step below `clip_window` can bring to p = 0 (p - tau t <= 0), listed
+        // so that the step's pressure sum needs no pass when they are few; a longer step means
+        // a pass
+        const double clip_window = clip_window_factor * tau_previous;
+        std::uint32_t* candidates = leaving_candidates_.data();
+        const std::size_t capacity = leaving_candidates_.size();
+        std::size_t candidate_count = 0;
+        double cap_step = std::numeric_limits<double>::infinity();  // min (H - p) / -t over t < 0
         {
             auto in = convolution_.input();
             double* buffer = in.data();
@@ -290,12 +327,30 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                 const std::size_t base = static_cast<std::size_t>(i) * ny;
                 for (int j = 0; j < ny; ++j) {
                     const std::size_t c = base + j;
+                    const double pc = p[c];
+                    const double g = h[c] + u[c] - gap_mean;
                     double value = 0.0;
-                    if (p[c] > 0.0 && p[c] < H) {
-                        const double g = h[c] + u[c] - gap_mean;
+                    if (pc > 0.0 && pc < H) {
                         value = g + direction_factor * t[c];
                         gap_direction += g * value;
                         direction_sum += value;
+                        free_pressure_sum += pc;
+                        if (value > 0.0) {
+                            if (pc < clip_window * value) {
+                                if (candidate_count < capacity) candidates[candidate_count] = static_cast<std::uint32_t>(c);
+                                ++candidate_count;
+                            }
+                        } else if (value < 0.0 && finite_hardness) {
+                            cap_step = std::min(cap_step, (H - pc) / -value);
+                        }
+                    } else if (pc <= 0.0) {
+                        if (g < 0.0) {
+                            ++overlapping;
+                            overlap_sum -= g;
+                            overlap_max = std::max(overlap_max, -g);
+                        }
+                    } else {
+                        any_capped_before = true;
                     }
                     t[c] = value;
                     row[j] = value;
@@ -313,10 +368,9 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
             const std::size_t base = static_cast<std::size_t>(i) * ny;
             for (int j = 0; j < ny; ++j) {
                 const std::size_t c = base + j;
-                if (p[c] > 0.0 && p[c] < H) {
-                    response_sum += row[j];
-                    response_direction += row[j] * t[c];
-                }
+                // t = 0 off the free set
+                response_sum += static_cast<double>(is_free(p[c], H)) * row[j];
+                response_direction += row[j] * t[c];
             }
         }
         const double response_mean = (load_control && sums.free > 0) ? response_sum / sums.free : 0.0;
@@ -335,18 +389,40 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         }
         step.tau_overlap = tau_previous;
 
-        // trial pressures, their sum and the set changes (B-15 ... B-17)
+        // trial pressures, their sum and the set changes (B-15 ... B-17). When no node reaches a
+        // bound (with a margin for rounding) the sum follows from the sums above; otherwise one
+        // pass evaluates every trial pressure.
         double free_sum = 0.0;
         long capped = 0, entered = 0;
-        bool corrected = false, any_capped_before = false;
-        for (std::size_t c = 0; c < n; ++c) {
-            const double g = h[c] + u[c] - gap_mean;
-            if (p[c] >= H) any_capped_before = true;
-            const Trial trial = trial_pressure(p[c], t[c], g, step);
-            if (trial.pressure >= H) ++capped;
-            else free_sum += trial.pressure;
-            entered += trial.entered;
-            corrected = corrected || trial.corrected;
+        bool corrected = false;
+        const double margin = 1.0 - 1e-12;
+        const bool sum_from_sums = !any_capped_before && candidate_count <= capacity &&
+                                   step.tau_cg < margin * clip_window && step.tau_cg < margin * cap_step &&
+                                   step.tau_overlap * overlap_max < margin * H;
+        if (sum_from_sums) {
+            // the unlisted free nodes stay free; the listed ones that reach p <= 0 drop out
+            double dropped = 0.0;
+            bool clipped = false;
+            for (std::size_t k = 0; k < candidate_count; ++k) {
+                const std::size_t c = candidates[k];
+                const double value = p[c] - step.tau_cg * t[c];
+                if (value <= 0.0) {
+                    dropped += value;
+                    clipped = true;
+                }
+            }
+            free_sum = free_pressure_sum - step.tau_cg * direction_sum + step.tau_overlap * overlap_sum - dropped;
+            entered = overlapping;
+            corrected = overlapping > 0 || clipped;
+        } else {
+            for (std::size_t c = 0; c < n; ++c) {
+                const double g = h[c] + u[c] - gap_mean;
+                const Trial trial = trial_pressure(p[c], t[c], g, step);
+                if (trial.pressure >= H) ++capped;
+                else free_sum += trial.pressure;
+                entered += trial.entered;
+                corrected = corrected || trial.corrected;
+            }
         }
         reset_direction = entered > 0 || degenerate;  // delta = 0 when nodes entered the contact (B-16)
 
@@ -363,39 +439,70 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         }
         const bool incremental = !corrected && capped == 0 && !any_capped_before && since_refresh < refresh_interval;
 
-        // new pressure, change (B-20), displacement update and the next free-set sums
+        // new pressure, change (B-20), and either the displacement update with the next
+        // free-set sums, or the new pressure written to the transform buffer (r is not needed
+        // then) for u = K * p
         double change = 0.0, pressure_sum = 0.0;
         bool clipped_late = false;
         GapSums next;
         const double next_reference = gap_mean;
-        for (int i = 0; i < nx; ++i) {
-            const double* row = r + i * r_stride;
-            const std::size_t base = static_cast<std::size_t>(i) * ny;
-            for (int j = 0; j < ny; ++j) {
-                const std::size_t c = base + j;
-                const double g = h[c] + u[c] - gap_mean;
-                const Trial trial = trial_pressure(p[c], t[c], g, step);
-                double value = trial.pressure < H ? scale_free * trial.pressure : scale_capped * H;
-                if (value > H) {
-                    value = H;
-                    clipped_late = true;
-                }
-                change += std::abs(value - p[c]);
-                pressure_sum += value;
-                p[c] = value;
-                if (incremental) {
+        auto new_pressure = [&](std::size_t c) {
+            const double g = h[c] + u[c] - gap_mean;
+            const double trial = trial_value(p[c], t[c], g, is_free(p[c], H), step);
+            double value = trial < H ? scale_free * trial : scale_capped * H;
+            if (value > H) {
+                value = H;
+                clipped_late = true;
+            }
+            change += std::abs(value - p[c]);
+            pressure_sum += value;
+            p[c] = value;
+            return value;
+        };
+        if (incremental) {
+            for (int i = 0; i < nx; ++i) {
+                const double* row = r + i * r_stride;
+                const std::size_t base = static_cast<std::size_t>(i) * ny;
+                for (int j = 0; j < ny; ++j) {
+                    const std::size_t c = base + j;
+                    const double value = new_pressure(c);
                     u[c] = scale_free * (u[c] - step.tau_cg * row[j]);
-                    if (value > 0.0 && value < H) next.add(h[c] + u[c] - next_reference);
+                    next.add_if(is_free(value, H), h[c] + u[c] - next_reference);
                 }
             }
-        }
-        if (!incremental || clipped_late) {
-            full_displacement(pressure);
+            if (clipped_late) {
+                full_displacement(pressure);
+                ++result.convolutions;
+                since_refresh = 0;
+                next = gap_sums(next_reference);
+            } else {
+                ++since_refresh;
+            }
+        } else {
+            {
+                auto in = convolution_.input();
+                double* buffer = in.data();
+                const Eigen::Index stride = in.outerStride();
+                for (int i = 0; i < nx; ++i) {
+                    double* row = buffer + i * stride;
+                    const std::size_t base = static_cast<std::size_t>(i) * ny;
+                    for (int j = 0; j < ny; ++j) row[j] = new_pressure(base + j);
+                }
+            }
+            auto displacement = convolution_.transform(normal_kernel_);
             ++result.convolutions;
             since_refresh = 0;
-            next = gap_sums(next_reference);
-        } else {
-            ++since_refresh;
+            const double* d = displacement.data();
+            const Eigen::Index d_stride = displacement.outerStride();
+            for (int i = 0; i < nx; ++i) {
+                const double* row = d + i * d_stride;
+                const std::size_t base = static_cast<std::size_t>(i) * ny;
+                for (int j = 0; j < ny; ++j) {
+                    const std::size_t c = base + j;
+                    u[c] = row[j];
+                    next.add_if(is_free(p[c], H), h[c] + u[c] - next_reference);
+                }
+            }
         }
         sums = next;
         reference = next_reference;

@@ -13,7 +13,9 @@
 // Passes over the grid are fused and nothing is allocated inside the iteration loop; the
 // displacement is updated from the conjugate direction's convolution when the contact set
 // did not change (one convolution per iteration), otherwise recomputed from p (two).
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "tribosim/grid.hpp"
 #include "tribosim/numerics/convolution.hpp"
@@ -88,6 +90,7 @@ private:
     KernelSpectrum tangential_kernel_;  // made on first coupled solve
     Field displacement_;                // K * p
     Field direction_;                   // conjugate direction t
+    std::vector<std::uint32_t> leaving_candidates_;  // free nodes near p = 0 (work list)
     // coupled solves only
     Field traction_displacement_;  // gap change from q = mu p
     Field effective_separation_;   // separation + traction_displacement_
