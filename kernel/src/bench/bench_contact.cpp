@@ -1,5 +1,5 @@
 // `tribosim bench contact --size N [--threads T] [--tolerance 1e-8] [--seed 1] [--wisdom PATH]
-// [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
+// [--plan-seconds 30] [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
 // rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure,
 // steel on steel), against one bare FFT convolution of the same size made with the same plans,
 // and against a textbook Polonsky-Keer loop on the same surface (plain_*; max |dp| / max p
@@ -127,6 +127,7 @@ int bench_contact(const tribosim::bench::Options& options) {
     const double nominal_pressure = 250e6, rq = 0.27e-6, correlation_length = 20e-6;
 
     const long long baseline_memory = tribosim::bench::peak_memory_bytes();  // libraries, before any field
+    set_planner_time_limit(options.number("plan-seconds", default_planner_time_limit));
     const bool wisdom_loaded = import_wisdom(wisdom);
     set_transform_threads(threads);
 

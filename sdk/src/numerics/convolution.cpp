@@ -23,6 +23,9 @@ std::mutex& planner_mutex() { return fftw_planner_mutex(); }
 
 unsigned planner_flags = FFTW_MEASURE;
 int transform_threads = 1;
+// Bound on the measuring of one plan: past it FFTW returns the best plan found so far. Large
+// shapes (4096^2 and up) otherwise measure for many minutes on a busy machine.
+double planner_time_limit = default_planner_time_limit;
 
 // In-place r2c / c2r plans of one padded shape, shared by all Convolution objects of that
 // shape. Never destroyed: plugin libraries may still execute them during static destruction.
@@ -45,8 +48,11 @@ const PlanPair& plans_for(int padded_nx, int padded_ny) {
     if (scratch == nullptr) throw std::bad_alloc();
     PlanPair plans;
     double* real = reinterpret_cast<double*>(scratch);
+    // the limit is global in FFTW: set for these plans only (other modules plan without it)
+    fftw_set_timelimit(planner_time_limit > 0.0 ? planner_time_limit : FFTW_NO_TIMELIMIT);
     plans.forward = fftw_plan_dft_r2c_2d(padded_nx, padded_ny, real, scratch, planner_flags);
     plans.backward = fftw_plan_dft_c2r_2d(padded_nx, padded_ny, scratch, real, planner_flags);
+    fftw_set_timelimit(FFTW_NO_TIMELIMIT);
     fftw_free(scratch);
     if (plans.forward == nullptr || plans.backward == nullptr)
         throw std::runtime_error("FFTW could not plan a " + std::to_string(padded_nx) + "x" +
@@ -347,6 +353,16 @@ void set_planner_effort(PlannerEffort effort) {
         case PlannerEffort::measure: planner_flags = FFTW_MEASURE; break;
         case PlannerEffort::patient: planner_flags = FFTW_PATIENT; break;
     }
+}
+
+void set_planner_time_limit(double seconds) {
+    std::lock_guard<std::mutex> lock(planner_mutex());
+    planner_time_limit = std::isfinite(seconds) && seconds > 0.0 ? seconds : 0.0;
+}
+
+double planner_time_limit_seconds() {
+    std::lock_guard<std::mutex> lock(planner_mutex());
+    return planner_time_limit;
 }
 
 void set_transform_threads(int threads) {

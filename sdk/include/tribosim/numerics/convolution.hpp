@@ -96,6 +96,11 @@ bool export_wisdom(const std::string& path);
 // with slower transforms; `patient` plans long for the fastest ones.
 enum class PlannerEffort { estimate, measure, patient };
 void set_planner_effort(PlannerEffort effort);
+// Time bound for measuring one plan (seconds; 0 or not finite: none). Past it FFTW keeps the
+// best plan found so far; wisdom is saved and reused as usual. Default 30 s per plan.
+inline constexpr double default_planner_time_limit = 30.0;
+void set_planner_time_limit(double seconds);
+double planner_time_limit_seconds();
 // Threads per transform for plans made from now on (default 1).
 void set_transform_threads(int threads);
 // The current setting (other sdk numerics that plan their own transforms follow it).
