@@ -3,11 +3,13 @@
 // rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure,
 // steel on steel), against one bare FFT convolution of the same size made with the same plans,
 // and against a textbook Polonsky-Keer loop on the same surface (plain_*; max |dp| / max p
-// between the two converged pressures in plain_max_pressure_difference).
+// between the two converged pressures in plain_max_pressure_difference). Times are wall clock
+// and, in the *_cpu_* fields, CPU time of the process (robust to other work on the machine).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,14 @@ namespace {
 using namespace tribosim;
 using namespace tribosim::numerics;
 using tribosim::bench::now_seconds;
+
+// CPU time of this process: on a shared machine where other work takes the cores, wall time
+// includes the time the process waited for one, CPU time does not
+double cpu_seconds() {
+    timespec time{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &time);
+    return static_cast<double>(time.tv_sec) + 1e-9 * static_cast<double>(time.tv_nsec);
+}
 
 
 // The textbook single-loop conjugate gradient of Polonsky & Keer (1999), load control, no
@@ -155,25 +165,31 @@ int bench_contact(const tribosim::bench::Options& options) {
     // after the solve (median of both) so that a busy machine affects both sides alike
     Convolution& convolution = solver.convolution();
     const int repeats = std::max(5, static_cast<int>(1e7 / grid.size()));
-    std::vector<double> samples;
+    std::vector<double> samples, cpu_samples;
     auto time_convolutions = [&] {
         for (int r = 0; r < repeats; ++r) {
-            const double t0 = now_seconds();
+            const double t0 = now_seconds(), c0 = cpu_seconds();
             auto in = convolution.input();
             in = pressure;
             auto out = convolution.transform(solver.normal_kernel());
-            const double t1 = now_seconds();
+            const double t1 = now_seconds(), c1 = cpu_seconds();
             if (out(0, 0) < -1.0) std::puts("");  // keep the result alive
             samples.push_back(t1 - t0);
+            cpu_samples.push_back(c1 - c0);
         }
     };
     time_convolutions();
     start = now_seconds();
+    double cpu_start = cpu_seconds();
     const ContactResult cold = solver.solve(separation, settings, pressure);
     const double seconds = now_seconds() - start;
+    const double solve_cpu_seconds = cpu_seconds() - cpu_start;
     time_convolutions();
     std::sort(samples.begin(), samples.end());
+    std::sort(cpu_samples.begin(), cpu_samples.end());
     const double fft_convolution_seconds = samples[samples.size() / 2];
+    const double fft_convolution_cpu_seconds = cpu_samples[cpu_samples.size() / 2];
+    const double fft_convolution_min_seconds = samples.front();  // interference only slows down
     const long long peak_memory = tribosim::bench::peak_memory_bytes();
 
     // warm start after a 1 % load increase
@@ -188,16 +204,21 @@ int bench_contact(const tribosim::bench::Options& options) {
     const double seconds_per_iteration = seconds / std::max(1, cold.iterations);
     const double convolutions_per_iteration = static_cast<double>(cold.convolutions) / std::max(1, cold.iterations);
     const double overhead_ratio = seconds_per_iteration / (convolutions_per_iteration * fft_convolution_seconds);
+    const double cpu_seconds_per_iteration = solve_cpu_seconds / std::max(1, cold.iterations);
+    const double overhead_ratio_cpu =
+        cpu_seconds_per_iteration / (convolutions_per_iteration * fft_convolution_cpu_seconds);
 
     // the textbook loop on the same surface, tolerance, plans and kernel
     PlainResult plain;
-    double plain_seconds = 0.0, plain_difference = -1.0;
+    double plain_seconds = 0.0, plain_cpu_seconds = 0.0, plain_difference = -1.0;
     if (!options.flag("no-plain")) {
         Field plain_pressure = grid.zeros();
         start = now_seconds();
+        cpu_start = cpu_seconds();
         plain = plain_polonsky_keer(convolution, solver.normal_kernel(), separation, settings.load / grid.cell_area(),
                                     tolerance, settings.max_iterations, plain_pressure);
         plain_seconds = now_seconds() - start;
+        plain_cpu_seconds = cpu_seconds() - cpu_start;
         plain_difference = (plain_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
     }
 
@@ -237,17 +258,22 @@ int bench_contact(const tribosim::bench::Options& options) {
     std::printf(
         "{\"benchmark\": \"contact\", \"size\": %d, \"threads\": %d, \"tolerance\": %g, \"converged\": %s, "
         "\"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
-        "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"overhead_ratio\": %.4f, "
+        "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"fft_convolution_min_seconds\": %.6g, "
+        "\"overhead_ratio\": %.4f, "
+        "\"cpu_seconds\": %.6g, \"cpu_seconds_per_iteration\": %.6g, \"fft_convolution_cpu_seconds\": %.6g, "
+        "\"overhead_ratio_cpu\": %.4f, "
         "\"setup_seconds\": %.6g, \"peak_memory_bytes\": %lld, \"baseline_memory_bytes\": %lld, \"bytes_per_point\": %.1f, "
         "\"contact_fraction\": %.4f, \"warm_start_iterations\": %d, \"warm_start_seconds\": %.6g, "
         "\"warm_start_load_change\": 0.01, \"plain_iterations\": %d, \"plain_converged\": %s, "
-        "\"plain_seconds\": %.6g, \"plain_convolutions\": %d, \"plain_max_pressure_difference\": %.3e, "
+        "\"plain_seconds\": %.6g, \"plain_cpu_seconds\": %.6g, \"plain_convolutions\": %d, \"plain_max_pressure_difference\": %.3e, "
         "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
         n, threads, tolerance, cold.converged ? "true" : "false", cold.iterations, cold.residual, seconds,
-        seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, overhead_ratio, setup_seconds,
+        seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, fft_convolution_min_seconds,
+        overhead_ratio, solve_cpu_seconds,
+        cpu_seconds_per_iteration, fft_convolution_cpu_seconds, overhead_ratio_cpu, setup_seconds,
         peak_memory, baseline_memory, static_cast<double>(peak_memory - baseline_memory) / grid.size(),
         static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds, plain.iterations,
-        plain.converged ? "true" : "false", plain_seconds, plain.convolutions, plain_difference,
+        plain.converged ? "true" : "false", plain_seconds, plain_cpu_seconds, plain.convolutions, plain_difference,
         wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false", coarse_to_fine.c_str());
     return cold.converged ? 0 : 3;
 }
