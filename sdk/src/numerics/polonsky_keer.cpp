@@ -304,8 +304,8 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
 
         // conjugate direction (B-8, B-9), written to the transform buffer at the same time, and
         // what the step needs to know without another pass: the free-set pressure sum, the
-        // overlapping nodes that will enter (B-16) and the smallest steps at which a free node
-        // would reach a bound
+        // overlapping nodes that will enter (B-16), the free nodes that may reach p = 0 and the
+        // smallest step at which a free node would reach H
         double gap_direction = 0.0, direction_sum = 0.0, free_pressure_sum = 0.0;
         double overlap_sum = 0.0, overlap_max = 0.0;  // of -g over p = 0, g < 0
         long overlapping = 0;
@@ -389,9 +389,10 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         }
         step.tau_overlap = tau_previous;
 
-        // trial pressures, their sum and the set changes (B-15 ... B-17). When no node reaches a
-        // bound (with a margin for rounding) the sum follows from the sums above; otherwise one
-        // pass evaluates every trial pressure.
+        // trial pressures, their sum and the set changes (B-15 ... B-17). When the step stays
+        // inside the window of the listed nodes and no node reaches H (with a margin for
+        // rounding), the sum follows from the sums above and the list; otherwise one pass
+        // evaluates every trial pressure.
         double free_sum = 0.0;
         long capped = 0, entered = 0;
         bool corrected = false;
