@@ -11,10 +11,14 @@
 #include <filesystem>
 #include <ctime>
 #include <string>
+#include <mutex>
 #include <vector>
+
+#include <fftw3.h>
 
 #include "bench.hpp"
 #include "tribosim/numerics/convolution.hpp"
+#include "tribosim/numerics/fftw_planner.hpp"
 #include "tribosim/numerics/polonsky_keer.hpp"
 #include "tribosim/numerics/random_surface.hpp"
 
@@ -161,21 +165,61 @@ int bench_contact(const tribosim::bench::Options& options) {
     settings.tolerance = tolerance;
     settings.max_iterations = 100000;
     Field pressure = grid.zeros();
-    // one bare zero-padded r2c + multiply + c2r on the same plans and buffers, timed before and
-    // after the solve (median of both) so that a busy machine affects both sides alike
+    // The reference: one bare zero-padded convolution as the standard DC-FFT does it, full 2D
+    // in-place r2c + real spectral product + c2r of the padded size, FFTW plans made the same way
+    // (same flags, threads and wisdom). The solver's own convolution object transforms only the
+    // non-zero rows (3/4 of the work); it is timed too. Both are timed before and after the
+    // solve (median of both) so that a busy machine affects both sides alike.
     Convolution& convolution = solver.convolution();
+    const int padded_x = convolution.padded_nx(), padded_y = convolution.padded_ny();
+    const std::size_t complex_y = static_cast<std::size_t>(padded_y / 2 + 1);
+    const std::size_t complex_count = static_cast<std::size_t>(padded_x) * complex_y;
+    fftw_complex* reference_buffer = fftw_alloc_complex(complex_count);
+    std::vector<double> reference_kernel(complex_count, 1.0 / (static_cast<double>(padded_x) * padded_y));
+    fftw_plan reference_forward = nullptr, reference_backward = nullptr;
+    {
+        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+        fftw_plan_with_nthreads(threads);
+        double* real = reinterpret_cast<double*>(reference_buffer);
+        reference_forward = fftw_plan_dft_r2c_2d(padded_x, padded_y, real, reference_buffer, FFTW_MEASURE);
+        reference_backward = fftw_plan_dft_c2r_2d(padded_x, padded_y, reference_buffer, real, FFTW_MEASURE);
+        fftw_plan_with_nthreads(1);
+    }
     const int repeats = std::max(5, static_cast<int>(1e7 / grid.size()));
-    std::vector<double> samples, cpu_samples;
+    std::vector<double> samples, cpu_samples, own_samples;
     auto time_convolutions = [&] {
         for (int r = 0; r < repeats; ++r) {
-            const double t0 = now_seconds(), c0 = cpu_seconds();
+            double t0 = now_seconds();
+            const double c0 = cpu_seconds();
+            double* real = reinterpret_cast<double*>(reference_buffer);
+            const std::size_t stride = 2 * complex_y;
+            for (int i = 0; i < padded_x; ++i) {
+                double* row = real + static_cast<std::size_t>(i) * stride;
+                if (i < n) {
+                    for (int j = 0; j < n; ++j) row[j] = pressure(i, j);
+                    std::fill(row + n, row + stride, 0.0);
+                } else {
+                    std::fill(row, row + stride, 0.0);
+                }
+            }
+            fftw_execute_dft_r2c(reference_forward, real, reference_buffer);
+            for (std::size_t c = 0; c < complex_count; ++c) {
+                reference_buffer[c][0] *= reference_kernel[c];
+                reference_buffer[c][1] *= reference_kernel[c];
+            }
+            fftw_execute_dft_c2r(reference_backward, reference_buffer, real);
+            double t1 = now_seconds();
+            const double c1 = cpu_seconds();
+            if (real[0] < -1.0) std::puts("");  // keep the result alive
+            samples.push_back(t1 - t0);
+            cpu_samples.push_back(c1 - c0);
+            t0 = now_seconds();
             auto in = convolution.input();
             in = pressure;
             auto out = convolution.transform(solver.normal_kernel());
-            const double t1 = now_seconds(), c1 = cpu_seconds();
-            if (out(0, 0) < -1.0) std::puts("");  // keep the result alive
-            samples.push_back(t1 - t0);
-            cpu_samples.push_back(c1 - c0);
+            t1 = now_seconds();
+            if (out(0, 0) < -1.0) std::puts("");
+            own_samples.push_back(t1 - t0);
         }
     };
     time_convolutions();
@@ -190,6 +234,14 @@ int bench_contact(const tribosim::bench::Options& options) {
     const double fft_convolution_seconds = samples[samples.size() / 2];
     const double fft_convolution_cpu_seconds = cpu_samples[cpu_samples.size() / 2];
     const double fft_convolution_min_seconds = samples.front();  // interference only slows down
+    std::sort(own_samples.begin(), own_samples.end());
+    const double solver_convolution_seconds = own_samples[own_samples.size() / 2];
+    {
+        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+        fftw_destroy_plan(reference_forward);
+        fftw_destroy_plan(reference_backward);
+    }
+    fftw_free(reference_buffer);
     const long long peak_memory = tribosim::bench::peak_memory_bytes();
 
     // warm start after a 1 % load increase
@@ -207,6 +259,9 @@ int bench_contact(const tribosim::bench::Options& options) {
     const double cpu_seconds_per_iteration = solve_cpu_seconds / std::max(1, cold.iterations);
     const double overhead_ratio_cpu =
         cpu_seconds_per_iteration / (convolutions_per_iteration * fft_convolution_cpu_seconds);
+    const double overhead_ratio_own = seconds_per_iteration / (convolutions_per_iteration * solver_convolution_seconds);
+    // the reference's buffer and kernel are not the solver's memory
+    const long long reference_bytes = static_cast<long long>(complex_count * (sizeof(fftw_complex) + sizeof(double)));
 
     // the textbook loop on the same surface, tolerance, plans and kernel
     PlainResult plain;
@@ -259,7 +314,7 @@ int bench_contact(const tribosim::bench::Options& options) {
         "{\"benchmark\": \"contact\", \"size\": %d, \"threads\": %d, \"tolerance\": %g, \"converged\": %s, "
         "\"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
         "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"fft_convolution_min_seconds\": %.6g, "
-        "\"overhead_ratio\": %.4f, "
+        "\"overhead_ratio\": %.4f, \"solver_convolution_seconds\": %.6g, \"overhead_ratio_own\": %.4f, "
         "\"cpu_seconds\": %.6g, \"cpu_seconds_per_iteration\": %.6g, \"fft_convolution_cpu_seconds\": %.6g, "
         "\"overhead_ratio_cpu\": %.4f, "
         "\"setup_seconds\": %.6g, \"peak_memory_bytes\": %lld, \"baseline_memory_bytes\": %lld, \"bytes_per_point\": %.1f, "
@@ -269,9 +324,9 @@ int bench_contact(const tribosim::bench::Options& options) {
         "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
         n, threads, tolerance, cold.converged ? "true" : "false", cold.iterations, cold.residual, seconds,
         seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, fft_convolution_min_seconds,
-        overhead_ratio, solve_cpu_seconds,
+        overhead_ratio, solver_convolution_seconds, overhead_ratio_own, solve_cpu_seconds,
         cpu_seconds_per_iteration, fft_convolution_cpu_seconds, overhead_ratio_cpu, setup_seconds,
-        peak_memory, baseline_memory, static_cast<double>(peak_memory - baseline_memory) / grid.size(),
+        peak_memory, baseline_memory, static_cast<double>(peak_memory - baseline_memory - reference_bytes) / grid.size(),
         static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds, plain.iterations,
         plain.converged ? "true" : "false", plain_seconds, plain_cpu_seconds, plain.convolutions, plain_difference,
         wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false", coarse_to_fine.c_str());

@@ -29,15 +29,22 @@ double planner_time_limit = default_planner_time_limit;
 
 // In-place r2c / c2r plans of one padded shape, shared by all Convolution objects of that
 // shape. Never destroyed: plugin libraries may still execute them during static destruction.
+// With zero padding in x only the first `data_rows` rows of the input are non-zero and only
+// those of the output are used: the row transforms (along y) are done for those rows alone and
+// the column transforms (along x) for all columns, 3/4 of the work of the full 2D transforms.
 struct PlanPair {
-    fftw_plan forward = nullptr;
+    fftw_plan forward = nullptr;   // full 2D, for dense data (kernel coefficients)
     fftw_plan backward = nullptr;
+    fftw_plan rows_forward = nullptr;  // r2c along y of the data rows (null: no x padding)
+    fftw_plan columns_forward = nullptr;
+    fftw_plan columns_backward = nullptr;
+    fftw_plan rows_backward = nullptr;  // c2r along y of the data rows
 };
 
-const PlanPair& plans_for(int padded_nx, int padded_ny) {
-    static std::map<std::tuple<int, int, unsigned, int>, PlanPair> cache;
+const PlanPair& plans_for(int padded_nx, int padded_ny, int data_rows) {
+    static std::map<std::tuple<int, int, int, unsigned, int>, PlanPair> cache;
     std::lock_guard<std::mutex> lock(planner_mutex());
-    const auto key = std::make_tuple(padded_nx, padded_ny, planner_flags, transform_threads);
+    const auto key = std::make_tuple(padded_nx, padded_ny, data_rows, planner_flags, transform_threads);
     auto it = cache.find(key);
     if (it != cache.end()) return it->second;
     fftw_plan_with_nthreads(transform_threads);  // threads initialised with the planner lock
@@ -52,9 +59,23 @@ const PlanPair& plans_for(int padded_nx, int padded_ny) {
     fftw_set_timelimit(planner_time_limit > 0.0 ? planner_time_limit : FFTW_NO_TIMELIMIT);
     plans.forward = fftw_plan_dft_r2c_2d(padded_nx, padded_ny, real, scratch, planner_flags);
     plans.backward = fftw_plan_dft_c2r_2d(padded_nx, padded_ny, scratch, real, planner_flags);
+    bool pruned_ok = true;
+    if (data_rows < padded_nx) {
+        const int complex_ny = padded_ny / 2 + 1;
+        const fftw_iodim row{padded_ny, 1, 1};
+        const fftw_iodim rows_in_real{data_rows, 2 * complex_ny, complex_ny};   // real stride, complex stride
+        const fftw_iodim rows_in_complex{data_rows, complex_ny, 2 * complex_ny};
+        const fftw_iodim column{padded_nx, complex_ny, complex_ny};
+        const fftw_iodim columns{complex_ny, 1, 1};
+        plans.rows_forward = fftw_plan_guru_dft_r2c(1, &row, 1, &rows_in_real, real, scratch, planner_flags);
+        plans.columns_forward = fftw_plan_guru_dft(1, &column, 1, &columns, scratch, scratch, FFTW_FORWARD, planner_flags);
+        plans.columns_backward = fftw_plan_guru_dft(1, &column, 1, &columns, scratch, scratch, FFTW_BACKWARD, planner_flags);
+        plans.rows_backward = fftw_plan_guru_dft_c2r(1, &row, 1, &rows_in_complex, scratch, real, planner_flags);
+        pruned_ok = plans.rows_forward && plans.columns_forward && plans.columns_backward && plans.rows_backward;
+    }
     fftw_set_timelimit(FFTW_NO_TIMELIMIT);
     fftw_free(scratch);
-    if (plans.forward == nullptr || plans.backward == nullptr)
+    if (plans.forward == nullptr || plans.backward == nullptr || !pruned_ok)
         throw std::runtime_error("FFTW could not plan a " + std::to_string(padded_nx) + "x" +
                                  std::to_string(padded_ny) + " transform");
     return cache.emplace(key, plans).first->second;
@@ -98,6 +119,24 @@ struct Convolution::Impl {
     mutable FftwBuffer sum_buffer;  // spectral accumulator of apply_sum, made on first use
 
     double* real() const { return reinterpret_cast<double*>(buffer.get()); }
+
+    // Transforms of zero-padded data (rows nx ... padded_nx - 1 zero on input, unused on output).
+    void forward_padded() const {
+        if (plans->rows_forward) {
+            fftw_execute_dft_r2c(plans->rows_forward, real(), buffer.get());
+            fftw_execute_dft(plans->columns_forward, buffer.get(), buffer.get());
+        } else {
+            fftw_execute_dft_r2c(plans->forward, real(), buffer.get());
+        }
+    }
+    void backward_padded() const {
+        if (plans->rows_backward) {
+            fftw_execute_dft(plans->columns_backward, buffer.get(), buffer.get());
+            fftw_execute_dft_c2r(plans->rows_backward, buffer.get(), real());
+        } else {
+            fftw_execute_dft_c2r(plans->backward, buffer.get(), real());
+        }
+    }
     std::complex<double>* spectral() const { return reinterpret_cast<std::complex<double>*>(buffer.get()); }
 
     // zero the part of the buffer outside the nx-by-ny block
@@ -121,7 +160,7 @@ struct Convolution::Impl {
             std::copy(source, source + ny, data + static_cast<std::size_t>(i) * real_stride);
         }
         zero_padding();
-        fftw_execute_dft_r2c(plans->forward, data, buffer.get());
+        forward_padded();
     }
 
     void multiply(const KernelSpectrum& kernel) const {
@@ -138,7 +177,7 @@ struct Convolution::Impl {
     // inverse transform of buffer, first nx-by-ny block into `out`
     void backward_and_store(Field& out) const {
         double* data = real();
-        fftw_execute_dft_c2r(plans->backward, buffer.get(), data);
+        backward_padded();
         const int nx = grid.nx, ny = grid.ny;
         if (out.rows() != nx || out.cols() != ny) out.resize(nx, ny);
         for (int i = 0; i < nx; ++i) {
@@ -166,7 +205,7 @@ Convolution::Convolution(const Grid& grid) : impl_(std::make_unique<Impl>()) {
     m.complex_ny = m.padded_ny / 2 + 1;
     m.real_stride = 2 * m.complex_ny;
     m.complex_count = static_cast<std::size_t>(m.padded_nx) * m.complex_ny;
-    m.plans = &plans_for(m.padded_nx, m.padded_ny);
+    m.plans = &plans_for(m.padded_nx, m.padded_ny, grid.nx);
     m.buffer = allocate(m.complex_count);
 }
 
@@ -283,9 +322,9 @@ Convolution::ConstBufferView Convolution::transform(const KernelSpectrum& kernel
     const Impl& m = *impl_;
     m.check(kernel);
     double* data = m.real();
-    fftw_execute_dft_r2c(m.plans->forward, data, m.buffer.get());
+    m.forward_padded();
     m.multiply(kernel);
-    fftw_execute_dft_c2r(m.plans->backward, m.buffer.get(), data);
+    m.backward_padded();
     return ConstBufferView(data, m.grid.nx, m.grid.ny, Eigen::OuterStride<>(m.real_stride));
 }
 
