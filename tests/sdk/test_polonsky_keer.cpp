@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -449,4 +450,74 @@ TEST_CASE("Invalid input is rejected", "[polonsky_keer]") {
     PolonskyKeerSolver line_solver(line, steel_pair);
     settings.control = ContactControl::approach;
     CHECK_THROWS_WITH(line_solver.solve(line.zeros(), settings, pressure), Catch::Contains("line contact"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Preconditioned conjugate gradient (M = E* |k| / 2): the same solutions in fewer iterations.
+
+TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, in far fewer iterations", "[polonsky_keer][preconditioned]") {
+    Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
+    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
+    const Field h = z.maxCoeff() - z;
+    PolonskyKeerSolver solver(grid, steel_pair);
+    ContactSettings settings;
+    settings.load = 250e6 * grid.area();
+    settings.tolerance = 1e-10;
+    Field plain, preconditioned;
+    const ContactResult plain_result = solver.solve(h, settings, plain);
+    settings.preconditioned = true;
+    const ContactResult result = solver.solve(h, settings, preconditioned);
+    REQUIRE(plain_result.converged);
+    REQUIRE(result.converged);
+    check_solution(solver, h, preconditioned, result, settings);
+    CAPTURE(plain_result.iterations, result.iterations);
+    CHECK((preconditioned - plain).abs().maxCoeff() <= 1e-7 * plain.maxCoeff());
+    CHECK(result.contact_points == plain_result.contact_points);
+    CHECK(2 * result.iterations <= plain_result.iterations);
+    CHECK(result.approach == Approx(plain_result.approach).epsilon(1e-8));
+    // warm start after a 1 % load step
+    settings.load *= 1.01;
+    settings.warm_start = true;
+    const ContactResult warm = solver.solve(h, settings, preconditioned);
+    REQUIRE(warm.converged);
+    check_solution(solver, h, preconditioned, warm, settings);
+    CHECK(warm.iterations < result.iterations);
+}
+
+TEST_CASE("Preconditioned: Hertz point contact, hardness cap and approach control", "[polonsky_keer][preconditioned]") {
+    const double radius = 0.01, load = 10.0;
+    const Hertz reference = hertz_point(load, radius, steel_pair.composite_modulus());
+    const Grid grid = square_grid(64, 3.0 * reference.a, Boundary::non_periodic);
+    PolonskyKeerSolver solver(grid, steel_pair);
+    const Field h = sphere_separation(grid, radius);
+    for (const double hardness : {std::numeric_limits<double>::infinity(), 0.7 * reference.p0}) {
+        ContactSettings settings;
+        settings.load = load;
+        settings.hardness = hardness;
+        settings.tolerance = 1e-12;
+        Field plain, preconditioned;
+        const ContactResult plain_result = solver.solve(h, settings, plain);
+        settings.preconditioned = true;
+        const ContactResult result = solver.solve(h, settings, preconditioned);
+        REQUIRE(result.converged);
+        check_solution(solver, h, preconditioned, result, settings);
+        CAPTURE(hardness, plain_result.iterations, result.iterations);
+        CHECK((preconditioned - plain).abs().maxCoeff() <= 1e-8 * plain.maxCoeff());
+        if (std::isinf(hardness)) {
+            CHECK(preconditioned.maxCoeff() == Approx(reference.p0).epsilon(0.02));
+            CHECK(result.iterations < plain_result.iterations);
+        } else {
+            // a finite hardness runs the plain iteration
+            CHECK(result.iterations == plain_result.iterations);
+        }
+        // approach control at the approach of the load-controlled solution gives its load
+        ContactSettings approach = settings;
+        approach.control = ContactControl::approach;
+        approach.approach = result.approach;
+        Field approach_pressure;
+        const ContactResult by_approach = solver.solve(h, approach, approach_pressure);
+        REQUIRE(by_approach.converged);
+        check_solution(solver, h, approach_pressure, by_approach, approach);
+        CHECK(by_approach.load == Approx(load).epsilon(1e-6));
+    }
 }

@@ -12,6 +12,9 @@
 #include <ctime>
 #include <string>
 #include <mutex>
+#include <numbers>
+#include <complex>
+#include <cmath>
 #include <vector>
 
 #include <fftw3.h>
@@ -47,14 +50,21 @@ struct PlainResult {
     int convolutions = 0;
 };
 
+// With `preconditioner` (the spectrum of an approximate inverse of K), the conjugate gradient is
+// preconditioned: z = M * g on the contact set, its contact-set mean removed, t = z + delta t,
+// delta = (g . z) / (g . z)_old (Vollebregt 2014, J. Comput. Phys. 257, FFT-based preconditioner
+// M = E* |k| / 2, the inverse of the Boussinesq operator 2 / (E* |k|)). One more convolution per
+// iteration. `warm_start`: start from `pressure` rescaled to the load.
 PlainResult plain_polonsky_keer(Convolution& convolution, const KernelSpectrum& kernel, const Field& separation,
-                                double pressure_sum, double tolerance, int max_iterations, Field& pressure) {
+                                double pressure_sum, double tolerance, int max_iterations, Field& pressure,
+                                const KernelSpectrum* preconditioner = nullptr, bool warm_start = false) {
     const Eigen::Index n = separation.size();
     const double* h = separation.data();
     Field displacement(separation.rows(), separation.cols()), gap = displacement, response = displacement;
     Field direction = Field::Zero(separation.rows(), separation.cols());
-    Field previous = displacement;
-    pressure.setConstant(pressure_sum / static_cast<double>(n));
+    Field previous = displacement, preconditioned = displacement;
+    if (warm_start && pressure.sum() > 0.0) pressure *= pressure_sum / pressure.sum();
+    else pressure.setConstant(pressure_sum / static_cast<double>(n));
     double* p = pressure.data();
     double* u = displacement.data();
     double* g = gap.data();
@@ -77,15 +87,27 @@ PlainResult plain_polonsky_keer(Convolution& convolution, const KernelSpectrum& 
                 ++contact;
             }
         const double gap_mean = gap_sum / static_cast<double>(contact);
-        double G = 0.0;
-        for (Eigen::Index c = 0; c < n; ++c) {
-            g[c] = h[c] + u[c] - gap_mean;
-            if (p[c] > 0.0) G += g[c] * g[c];
+        for (Eigen::Index c = 0; c < n; ++c) g[c] = h[c] + u[c] - gap_mean;
+        double* z = g;
+        if (preconditioner != nullptr) {
+            for (Eigen::Index c = 0; c < n; ++c) previous.data()[c] = p[c] > 0.0 ? g[c] : 0.0;
+            convolution.input() = previous;
+            preconditioned = convolution.transform(*preconditioner);
+            ++result.convolutions;
+            z = preconditioned.data();
+            double z_sum = 0.0;
+            for (Eigen::Index c = 0; c < n; ++c)
+                if (p[c] > 0.0) z_sum += z[c];
+            const double z_mean = z_sum / static_cast<double>(contact);
+            for (Eigen::Index c = 0; c < n; ++c) z[c] -= z_mean;
         }
+        double G = 0.0;
+        for (Eigen::Index c = 0; c < n; ++c)
+            if (p[c] > 0.0) G += g[c] * z[c];
         // conjugate direction on the contact set
         const double factor = conjugate ? G / G_old : 0.0;
         G_old = G;
-        for (Eigen::Index c = 0; c < n; ++c) t[c] = p[c] > 0.0 ? g[c] + factor * t[c] : 0.0;
+        for (Eigen::Index c = 0; c < n; ++c) t[c] = p[c] > 0.0 ? z[c] + factor * t[c] : 0.0;
         // r = K * t minus its contact-set mean, step length
         convolution.input() = direction;
         response = convolution.transform(kernel);
@@ -164,6 +186,7 @@ int bench_contact(const tribosim::bench::Options& options) {
     settings.load = nominal_pressure * grid.area();
     settings.tolerance = tolerance;
     settings.max_iterations = 100000;
+    settings.preconditioned = options.flag("preconditioned");
     Field pressure = grid.zeros();
     // The reference: one bare zero-padded convolution as the standard DC-FFT does it, full 2D
     // in-place r2c + real spectral product + c2r of the padded size, FFTW plans made the same way
@@ -276,6 +299,26 @@ int bench_contact(const tribosim::bench::Options& options) {
         plain_cpu_seconds = cpu_seconds() - cpu_start;
         plain_difference = (plain_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
     }
+    // the same loop preconditioned, cold and warm (1 % step from its converged pressure)
+    PlainResult preconditioned, preconditioned_warm;
+    double preconditioned_seconds = 0.0, preconditioned_difference = -1.0;
+    if (!options.flag("no-plain")) {
+        const double composite = steel.composite_modulus();
+        const double smallest_k = 2.0 * std::numbers::pi / (convolution.padded_nx() * grid.dx);
+        const KernelSpectrum inverse = convolution.spectrum_from_frequency([&](double kx, double ky) {
+            return std::complex<double>(0.5 * composite * std::max(std::hypot(kx, ky), smallest_k), 0.0);
+        });
+        Field preconditioned_pressure = grid.zeros();
+        start = now_seconds();
+        preconditioned = plain_polonsky_keer(convolution, solver.normal_kernel(), separation,
+                                             settings.load / grid.cell_area(), tolerance, settings.max_iterations,
+                                             preconditioned_pressure, &inverse);
+        preconditioned_seconds = now_seconds() - start;
+        preconditioned_difference = (preconditioned_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
+        preconditioned_warm = plain_polonsky_keer(convolution, solver.normal_kernel(), separation,
+                                                  1.01 * settings.load / grid.cell_area(), tolerance,
+                                                  settings.max_iterations, preconditioned_pressure, &inverse, true);
+    }
 
     std::string coarse_to_fine = "null";
     if (options.flag("coarse-to-fine") && n % 2 == 0) {
@@ -312,7 +355,7 @@ int bench_contact(const tribosim::bench::Options& options) {
 
     std::printf(
         "{\"benchmark\": \"contact\", \"size\": %d, \"threads\": %d, \"tolerance\": %g, \"converged\": %s, "
-        "\"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
+        "\"preconditioned_solver\": %s, \"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
         "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"fft_convolution_min_seconds\": %.6g, "
         "\"overhead_ratio\": %.4f, \"solver_convolution_seconds\": %.6g, \"overhead_ratio_own\": %.4f, "
         "\"cpu_seconds\": %.6g, \"cpu_seconds_per_iteration\": %.6g, \"fft_convolution_cpu_seconds\": %.6g, "
@@ -321,14 +364,19 @@ int bench_contact(const tribosim::bench::Options& options) {
         "\"contact_fraction\": %.4f, \"warm_start_iterations\": %d, \"warm_start_seconds\": %.6g, "
         "\"warm_start_load_change\": 0.01, \"plain_iterations\": %d, \"plain_converged\": %s, "
         "\"plain_seconds\": %.6g, \"plain_cpu_seconds\": %.6g, \"plain_convolutions\": %d, \"plain_max_pressure_difference\": %.3e, "
+        "\"preconditioned_iterations\": %d, \"preconditioned_converged\": %s, \"preconditioned_convolutions\": %d, "
+        "\"preconditioned_seconds\": %.6g, \"preconditioned_max_pressure_difference\": %.3e, "
+        "\"preconditioned_warm_start_iterations\": %d, "
         "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
-        n, threads, tolerance, cold.converged ? "true" : "false", cold.iterations, cold.residual, seconds,
+        n, threads, tolerance, cold.converged ? "true" : "false", settings.preconditioned ? "true" : "false", cold.iterations, cold.residual, seconds,
         seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, fft_convolution_min_seconds,
         overhead_ratio, solver_convolution_seconds, overhead_ratio_own, solve_cpu_seconds,
         cpu_seconds_per_iteration, fft_convolution_cpu_seconds, overhead_ratio_cpu, setup_seconds,
         peak_memory, baseline_memory, static_cast<double>(peak_memory - baseline_memory - reference_bytes) / grid.size(),
         static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds, plain.iterations,
         plain.converged ? "true" : "false", plain_seconds, plain_cpu_seconds, plain.convolutions, plain_difference,
+        preconditioned.iterations, preconditioned.converged ? "true" : "false", preconditioned.convolutions,
+        preconditioned_seconds, preconditioned_difference, preconditioned_warm.iterations,
         wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false", coarse_to_fine.c_str());
     return cold.converged ? 0 : 3;
 }

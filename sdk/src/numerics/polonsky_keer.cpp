@@ -1,6 +1,8 @@
 #include "tribosim/numerics/polonsky_keer.hpp"
 
 #include <algorithm>
+#include <complex>
+#include <numbers>
 #include <cstdint>
 #include <cmath>
 #include <stdexcept>
@@ -196,6 +198,19 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
     const double* h = separation.data();
     double* p = pressure.data();
     double* u = displacement_.data();
+    // With a finite hardness the preconditioned step is not a descent step on the cap (tested:
+    // it settles on a wrong capped set), so the plain iteration is used there.
+    const bool preconditioned = settings.preconditioned && !std::isfinite(settings.hardness);
+    if (preconditioned && preconditioner_.empty()) {
+        // M = E* |k| / 2, the inverse of the Boussinesq spectrum 2 / (E* |k|); the lowest
+        // frequency of the padded grid stands in for k = 0 (the mean is removed anyway)
+        const double smallest_k = 2.0 * std::numbers::pi /
+                                  std::max(convolution_.padded_nx() * grid_.dx, convolution_.padded_ny() * grid_.dy);
+        const double modulus = composite_modulus_;
+        preconditioner_ = convolution_.spectrum_from_frequency([modulus, smallest_k](double kx, double ky) {
+            return std::complex<double>(0.5 * modulus * std::max(std::hypot(kx, ky), smallest_k), 0.0);
+        });
+    }
     double* t = direction_.data();
     ContactResult result;
     result.coupling_iterations = 1;
@@ -299,6 +314,46 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                 G = sums.sum_squares;
             }
         }
+        // preconditioned: z = M * g on the free set (mean-free for load control), G = g . z.
+        // z stays in the transform buffer, whose nx-by-ny block input() keeps: the direction pass
+        // below reads it cell by cell before writing the direction there.
+        bool use_z = false;
+        double z_mean = 0.0;
+        if (preconditioned && sums.free > 0) {
+            {
+                auto in = convolution_.input();
+                double* buffer = in.data();
+                const Eigen::Index stride = in.outerStride();
+                for (int i = 0; i < nx; ++i) {
+                    double* row = buffer + i * stride;
+                    const std::size_t base = static_cast<std::size_t>(i) * ny;
+                    for (int j = 0; j < ny; ++j) {
+                        const std::size_t c = base + j;
+                        row[j] = (p[c] > 0.0 && p[c] < H) ? h[c] + u[c] - gap_mean : 0.0;
+                    }
+                }
+            }
+            auto smoothed = convolution_.transform(preconditioner_);
+            ++result.convolutions;
+            const Eigen::Index stride = smoothed.outerStride();
+            double z_sum = 0.0, gz = 0.0, g_sum = 0.0;
+            for (int i = 0; i < nx; ++i) {
+                const double* row = smoothed.data() + i * stride;
+                const std::size_t base = static_cast<std::size_t>(i) * ny;
+                for (int j = 0; j < ny; ++j) {
+                    const std::size_t c = base + j;
+                    if (p[c] > 0.0 && p[c] < H) {
+                        const double g = h[c] + u[c] - gap_mean;
+                        z_sum += row[j];
+                        gz += g * row[j];
+                        g_sum += g;
+                    }
+                }
+            }
+            z_mean = load_control ? z_sum / sums.free : 0.0;
+            G = std::max(0.0, gz - z_mean * g_sum);
+            use_z = true;
+        }
         const double direction_factor = (!reset_direction && G_old > 0.0) ? G / G_old : 0.0;  // B-8
         G_old = G;
 
@@ -331,7 +386,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                     const double g = h[c] + u[c] - gap_mean;
                     double value = 0.0;
                     if (pc > 0.0 && pc < H) {
-                        value = g + direction_factor * t[c];
+                        value = (use_z ? row[j] - z_mean : g) + direction_factor * t[c];
                         gap_direction += g * value;
                         direction_sum += value;
                         free_pressure_sum += pc;

@@ -36,7 +36,11 @@ public:
                     "line contact: length of the real contact along y; the mesh carries load * L_mesh / "
                     "contact_length. 0: the load is the load on the mesh",
                     0.0, {0.0})
-            .boolean("warm_start", "start from the previous increment's pressure", true);
+            .boolean("warm_start", "start from the previous increment's pressure", true)
+            .boolean("preconditioned",
+                     "precondition the conjugate gradient with the inverse Boussinesq operator E* |k| / 2 (Vollebregt "
+                     "2014): same solution, 3-5 times fewer iterations; ignored with a hardness cap",
+                     true);
     }
 
     void configure(const Params& params, const Scene& scene) override {
@@ -51,6 +55,7 @@ public:
                                                                    : numerics::ContactControl::load;
         settings_.approach = params.number("approach");
         settings_.tolerance = params.number("tolerance");
+        settings_.preconditioned = params.boolean("preconditioned");
         settings_.max_iterations = static_cast<int>(params.integer("max_iterations"));
         settings_.friction_coefficient = params.number("friction");
         settings_.shear_coupling = params.boolean("shear_coupling");

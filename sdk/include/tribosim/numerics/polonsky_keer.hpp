@@ -36,6 +36,12 @@ struct ContactSettings {
     double tolerance = 1e-10;  // on eps = dx dy sum |p - p_old| / F (B-20)
     int max_iterations = 10000;
     bool warm_start = false;   // start from the pressure passed in (else uniform / interference)
+    // Precondition the conjugate gradient with the inverse of the Boussinesq operator,
+    // M = E* |k| / 2 in Fourier space, applied to the free-set gap (Vollebregt 2014, J. Comput.
+    // Phys. 257, 333-351): one more convolution per iteration, 3-5 times fewer iterations on
+    // rough surfaces. Same solution (same stopping rule). Used only without a hardness cap
+    // (with a finite hardness the plain iteration runs).
+    bool preconditioned = false;
     // Tangential traction q = mu p along x and its effect on the gap (influence.hpp).
     const Field* friction = nullptr;  // local mu, nx-by-ny; null: friction_coefficient
     double friction_coefficient = 0.0;
@@ -90,6 +96,7 @@ private:
     KernelSpectrum tangential_kernel_;  // made on first coupled solve
     Field displacement_;                // K * p
     Field direction_;                   // conjugate direction t
+    KernelSpectrum preconditioner_;     // M = E* |k| / 2, made on the first preconditioned solve
     std::vector<std::uint32_t> leaving_candidates_;  // free nodes near p = 0 (work list)
     // coupled solves only
     Field traction_displacement_;  // gap change from q = mu p
