@@ -207,6 +207,8 @@ TEST_CASE("Westergaard periodic sinusoid: partial and full contact", "[polonsky_
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.tolerance = 1e-13;
+    settings.preconditioned = GENERATE(false, true);
+    CAPTURE(settings.preconditioned);
 
     SECTION("partial contact, a = lambda / 4") {
         const double mean_pressure = p_star * 0.5;
@@ -319,6 +321,8 @@ TEST_CASE("Stability: a load so small that one node carries it", "[polonsky_keer
     const Field h = sphere_separation(grid, 0.01);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
+    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
+    CAPTURE(settings.preconditioned);
     settings.load = 1e-9;
     settings.tolerance = 1e-12;
     Field pressure;
@@ -337,6 +341,8 @@ TEST_CASE("Stability: spiky surface with slopes above 1", "[polonsky_keer][stabi
     h -= h.minCoeff();
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
+    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
+    CAPTURE(settings.preconditioned);
     settings.load = 500e6 * grid.area();
     settings.tolerance = 1e-10;
     Field pressure;
@@ -351,6 +357,8 @@ TEST_CASE("Stability: moduli contrast 1:1000 with mu = 0.4 coupling", "[polonsky
     const ElasticPair contrast{210e9, 0.3, 0.21e9, 0.45};
     PolonskyKeerSolver solver(grid, contrast);
     ContactSettings settings;
+    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
+    CAPTURE(settings.preconditioned);
     settings.load = 5e6 * grid.area();
     settings.tolerance = 1e-10;
     settings.friction_coefficient = 0.4;
@@ -373,6 +381,8 @@ TEST_CASE("Tangential coupling shifts a Hertz pressure forwards on the softer bo
     auto centroid = [&](const ElasticPair& pair, double mu) {
         PolonskyKeerSolver solver(grid, pair);
         ContactSettings settings;
+    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
+    CAPTURE(settings.preconditioned);
         settings.load = load;
         settings.tolerance = 1e-12;
         settings.friction_coefficient = mu;
@@ -397,6 +407,8 @@ TEST_CASE("Stability: hardness cap active on most of the contact", "[polonsky_ke
     const Field h = gaussian_surface(grid, 0.05e-6, 8, 3);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
+    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
+    CAPTURE(settings.preconditioned);
     settings.hardness = 2e9;
     settings.load = 0.6 * settings.hardness * grid.area();
     settings.tolerance = 1e-10;
@@ -412,6 +424,8 @@ TEST_CASE("Stability: a tolerance that cannot be met is reported as non-converge
     const Field h = gaussian_surface(grid, 0.2e-6, 4, 2);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
+    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
+    CAPTURE(settings.preconditioned);
     settings.load = 200e6 * grid.area();
     Field pressure;
     SECTION("thesis tolerance 1e-14 within too few iterations") {
