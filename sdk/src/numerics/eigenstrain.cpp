@@ -422,6 +422,8 @@ struct EigenstrainHalfSpace::Impl {
 
     void make_plans();
     void build_psi_spectra();
+    using LayerSample = std::function<std::array<double, 6>(int di, int dj, double depth, const GaussRule& rule)>;
+    void build_layer_spectra(std::vector<FftwArray<fftw_complex>>& spectra, const LayerSample& sample);
     void build_traction_spectra();
     void build_displacement_spectra(const PatchStressFunction& unit_pressure_stress);
     void surface_terms(const TensorLayers& eigenstrain);
@@ -609,10 +611,10 @@ void EigenstrainHalfSpace::Impl::build_psi_spectra() {
     fftw_destroy_plan(plan);
 }
 
-void EigenstrainHalfSpace::Impl::build_traction_spectra() {
-    const int nx = grid.nx;
-    const int ny = grid.ny;
-    const double hx = 0.5 * grid.dx, hy = 0.5 * grid.dy, hz = 0.5 * dz;
+void EigenstrainHalfSpace::Impl::build_layer_spectra(std::vector<FftwArray<fftw_complex>>& spectra,
+                                                     const LayerSample& sample) {
+    // Per layer: sample the six component kernels on the quadrant of surface offsets (with the
+    // component's x/y parity), Gauss rule 4 near the source, 2 elsewhere, and transform them.
     const GaussRule fine = gauss_rule(4);
     const GaussRule coarse = gauss_rule(2);
     std::vector<FftwArray<double>> samples;
@@ -620,35 +622,42 @@ void EigenstrainHalfSpace::Impl::build_traction_spectra() {
     for (int layer = 0; layer < nz; ++layer) {
         const double depth = (layer + 0.5) * dz;
         for (auto& s : samples) std::fill(s.get(), s.get() + surface_real, 0.0);
-        parallel_for(nx, transform_thread_count(), [&](int di) {
-            for (int dj = 0; dj < ny; ++dj) {
-                // Cell average of the traction over the receiving surface cell.
+        parallel_for(grid.nx, transform_thread_count(), [&](int di) {
+            for (int dj = 0; dj < grid.ny; ++dj) {
                 const double distance = std::hypot(std::max(0, di - 1) * grid.dx, std::max(0, dj - 1) * grid.dy);
                 const double cell = std::max(grid.dx, grid.dy);
                 const GaussRule& rule = std::hypot(distance, depth) < 3.0 * cell ? fine : coarse;
-                std::array<double, 6> average{};
-                for (std::size_t a = 0; a < rule.points.size(); ++a)
-                    for (std::size_t b = 0; b < rule.points.size(); ++b) {
-                        const double x = (di + rule.points[a]) * grid.dx;
-                        const double y = (dj + rule.points[b]) * grid.dy;
-                        const CuboidPotentials p = cuboid_potentials(x, y, -depth - 1e-9 * hz, hx, hy, hz);
-                        for (int c = 0; c < 6; ++c) {
-                            SymmetricTensor unit{};
-                            unit[static_cast<std::size_t>(c)] = 1.0;
-                            const double szz = 2.0 * hooke(strain_from_potentials(p, unit, nu), youngs_modulus, nu)[2];
-                            average[static_cast<std::size_t>(c)] += rule.weights[a] * rule.weights[b] * szz;
-                        }
-                    }
+                const std::array<double, 6> value = sample(di, dj, depth, rule);
                 for (int c = 0; c < 6; ++c)
-                    store_quadrant(samples[static_cast<std::size_t>(c)].get(), di, dj, c, average[static_cast<std::size_t>(c)]);
+                    store_quadrant(samples[static_cast<std::size_t>(c)].get(), di, dj, c, value[static_cast<std::size_t>(c)]);
             }
         });
         for (int c = 0; c < 6; ++c) {
-            traction_spectra.push_back(fftw_array<fftw_complex>(surface_complex));
-            fftw_execute_dft_r2c(surface_forward, samples[static_cast<std::size_t>(c)].get(),
-                                 traction_spectra.back().get());
+            spectra.push_back(fftw_array<fftw_complex>(surface_complex));
+            fftw_execute_dft_r2c(surface_forward, samples[static_cast<std::size_t>(c)].get(), spectra.back().get());
         }
     }
+}
+
+void EigenstrainHalfSpace::Impl::build_traction_spectra() {
+    // cell average of 2 sigma_zz over the receiving surface cell, per unit eigenstrain component
+    const double hx = 0.5 * grid.dx, hy = 0.5 * grid.dy, hz = 0.5 * dz;
+    build_layer_spectra(traction_spectra, [&](int di, int dj, double depth, const GaussRule& rule) {
+        std::array<double, 6> average{};
+        for (std::size_t a = 0; a < rule.points.size(); ++a)
+            for (std::size_t b = 0; b < rule.points.size(); ++b) {
+                const double x = (di + rule.points[a]) * grid.dx;
+                const double y = (dj + rule.points[b]) * grid.dy;
+                const CuboidPotentials p = cuboid_potentials(x, y, -depth - 1e-9 * hz, hx, hy, hz);
+                for (int c = 0; c < 6; ++c) {
+                    SymmetricTensor unit{};
+                    unit[static_cast<std::size_t>(c)] = 1.0;
+                    const double szz = 2.0 * hooke(strain_from_potentials(p, unit, nu), youngs_modulus, nu)[2];
+                    average[static_cast<std::size_t>(c)] += rule.weights[a] * rule.weights[b] * szz;
+                }
+            }
+        return average;
+    });
 }
 
 void EigenstrainHalfSpace::Impl::store_quadrant(double* samples, int di, int dj, int component, double value) const {
@@ -670,41 +679,20 @@ void EigenstrainHalfSpace::Impl::store_quadrant(double* samples, int di, int dj,
 void EigenstrainHalfSpace::Impl::build_displacement_spectra(const PatchStressFunction& unit_pressure_stress) {
     // K(di, dj) = (1 / (dx dy)) int_cuboid w_c sigma_c(x, y, z) dV, cuboid at (-di dx, -dj dy, z_k)
     // relative to the loaded cell, w = 1 (normal) or 2 (shear: e_ij and e_ji).
-    const int nx = grid.nx;
-    const int ny = grid.ny;
-    const GaussRule fine = gauss_rule(4);
-    const GaussRule coarse = gauss_rule(2);
-    std::vector<FftwArray<double>> samples;
-    for (int c = 0; c < 6; ++c) samples.push_back(fftw_array<double>(surface_real));
-    for (int layer = 0; layer < nz; ++layer) {
-        const double depth = (layer + 0.5) * dz;
-        for (auto& s : samples) std::fill(s.get(), s.get() + surface_real, 0.0);
-        parallel_for(nx, transform_thread_count(), [&](int di) {
-            for (int dj = 0; dj < ny; ++dj) {
-                const double distance = std::hypot(std::max(0, di - 1) * grid.dx, std::max(0, dj - 1) * grid.dy);
-                const double cell = std::max(grid.dx, grid.dy);
-                const GaussRule& rule = std::hypot(distance, depth) < 3.0 * cell ? fine : coarse;
-                std::array<double, 6> integral{};
-                for (std::size_t a = 0; a < rule.points.size(); ++a)
-                    for (std::size_t b = 0; b < rule.points.size(); ++b)
-                        for (std::size_t g = 0; g < rule.points.size(); ++g) {
-                            const double x = -(di + rule.points[a]) * grid.dx;
-                            const double y = -(dj + rule.points[b]) * grid.dy;
-                            const double z = depth + rule.points[g] * dz;
-                            const SymmetricTensor stress = unit_pressure_stress(x, y, z);
-                            const double w = rule.weights[a] * rule.weights[b] * rule.weights[g] * dz;
-                            for (std::size_t c = 0; c < 6; ++c) integral[c] += w * (c < 3 ? 1.0 : 2.0) * stress[c];
-                        }
-                for (int c = 0; c < 6; ++c)
-                    store_quadrant(samples[static_cast<std::size_t>(c)].get(), di, dj, c, integral[static_cast<std::size_t>(c)]);
-            }
-        });
-        for (int c = 0; c < 6; ++c) {
-            displacement_spectra.push_back(fftw_array<fftw_complex>(surface_complex));
-            fftw_execute_dft_r2c(surface_forward, samples[static_cast<std::size_t>(c)].get(),
-                                 displacement_spectra.back().get());
-        }
-    }
+    build_layer_spectra(displacement_spectra, [&](int di, int dj, double depth, const GaussRule& rule) {
+        std::array<double, 6> integral{};
+        for (std::size_t a = 0; a < rule.points.size(); ++a)
+            for (std::size_t b = 0; b < rule.points.size(); ++b)
+                for (std::size_t g = 0; g < rule.points.size(); ++g) {
+                    const double x = -(di + rule.points[a]) * grid.dx;
+                    const double y = -(dj + rule.points[b]) * grid.dy;
+                    const double z = depth + rule.points[g] * dz;
+                    const SymmetricTensor stress = unit_pressure_stress(x, y, z);
+                    const double w = rule.weights[a] * rule.weights[b] * rule.weights[g] * dz;
+                    for (std::size_t c = 0; c < 6; ++c) integral[c] += w * (c < 3 ? 1.0 : 2.0) * stress[c];
+                }
+        return integral;
+    });
 }
 
 void EigenstrainHalfSpace::Impl::surface_terms(const TensorLayers& eigenstrain) {
