@@ -412,6 +412,7 @@ struct EigenstrainHalfSpace::Impl {
     bool surface_cached = false;
     std::uint64_t surface_key = 0;
     Field cached_pressure, cached_displacement;
+    std::vector<std::vector<double>> combine_scratch;  // per thread, for combine()
 
     std::size_t quarter_index(int qx, int qy, int kz) const {
         return ((static_cast<std::size_t>(qx) * static_cast<std::size_t>(quarter_y) + static_cast<std::size_t>(qy)) *
@@ -791,10 +792,18 @@ void EigenstrainHalfSpace::Impl::combine() {
     for (int c = 0; c < 6; ++c) s_spectra[c] = source_spectra[static_cast<std::size_t>(c)].get();
     const int threads = std::max(1, std::min(transform_thread_count(), quarter_x));
     std::vector<std::thread> workers;
+    // per-thread scratch (M, Phi, s; real and imaginary parts), kept between calls
+    const std::size_t scratch_size = 2 * (36 + 6 + 6) * lines;
+    if (combine_scratch.size() < static_cast<std::size_t>(threads)) combine_scratch.resize(static_cast<std::size_t>(threads));
+    for (auto& scratch : combine_scratch) scratch.resize(scratch_size);
     auto work = [&](int first) {
-        // per-thread scratch, allocated once per call, not per line
-        std::vector<double> m_real(36 * lines), m_imag(36 * lines), phi_real(6 * lines), phi_imag(6 * lines);
-        std::vector<double> s_real(6 * lines), s_imag(6 * lines);
+        double* scratch = combine_scratch[static_cast<std::size_t>(first)].data();
+        double* const m_real_data = scratch;
+        double* const m_imag_data = m_real_data + 36 * lines;
+        double* const phi_real_data = m_imag_data + 36 * lines;
+        double* const phi_imag_data = phi_real_data + 6 * lines;
+        double* const s_real_data = phi_imag_data + 6 * lines;
+        double* const s_imag_data = s_real_data + 6 * lines;
         for (int qx = first; qx < quarter_x; qx += threads) {
             const int mirrors_x[2] = {qx, padded_x - qx};
             const int count_x = (qx == 0 || qx == grid.nx) ? 1 : 2;
@@ -802,8 +811,8 @@ void EigenstrainHalfSpace::Impl::combine() {
                 const fftw_complex* psi = psi_quarter.get() + quarter_index(qx, qy, 0);
                 for (int p = 0; p < 6; ++p) {
                     const int* t = tables.phi_psi[p];
-                    double* pr = phi_real.data() + static_cast<std::size_t>(p) * lines;
-                    double* pi = phi_imag.data() + static_cast<std::size_t>(p) * lines;
+                    double* pr = phi_real_data + static_cast<std::size_t>(p) * lines;
+                    double* pi = phi_imag_data + static_cast<std::size_t>(p) * lines;
                     for (std::size_t kz = 0; kz < lines; ++kz) {
                         const fftw_complex* v = psi + 15 * kz;
                         pr[kz] = 0.5 * (v[t[0]][0] + v[t[1]][0] + v[t[2]][0]);
@@ -814,8 +823,8 @@ void EigenstrainHalfSpace::Impl::combine() {
                     for (int d = 0; d < 6; ++d) {
                         const double w = d < 3 ? 1.0 : 2.0;
                         const int n = tables.psi_index[c][d];
-                        double* mr = m_real.data() + static_cast<std::size_t>(c * 6 + d) * lines;
-                        double* mi = m_imag.data() + static_cast<std::size_t>(c * 6 + d) * lines;
+                        double* mr = m_real_data + static_cast<std::size_t>(c * 6 + d) * lines;
+                        double* mi = m_imag_data + static_cast<std::size_t>(c * 6 + d) * lines;
                         for (std::size_t kz = 0; kz < lines; ++kz) {
                             mr[kz] = -w * psi[15 * kz + static_cast<std::size_t>(n)][0];
                             mi[kz] = -w * psi[15 * kz + static_cast<std::size_t>(n)][1];
@@ -823,8 +832,8 @@ void EigenstrainHalfSpace::Impl::combine() {
                         for (int t = 0; t < tables.phi_terms[c][d]; ++t) {
                             const std::size_t p = static_cast<std::size_t>(tables.phi_component[c][d][t]);
                             const double weight = phi_weight * tables.phi_multiplicity[c][d][t];
-                            const double* pr = phi_real.data() + p * lines;
-                            const double* pi = phi_imag.data() + p * lines;
+                            const double* pr = phi_real_data + p * lines;
+                            const double* pi = phi_imag_data + p * lines;
                             for (std::size_t kz = 0; kz < lines; ++kz) {
                                 mr[kz] += weight * pr[kz];
                                 mi[kz] += weight * pi[kz];
@@ -847,8 +856,8 @@ void EigenstrainHalfSpace::Impl::combine() {
                         for (int d = 0; d < 6; ++d) {
                             sign[d] = ((a == 1 && tables.odd_x[d]) != (b == 1 && tables.odd_y[d])) ? -1.0 : 1.0;
                             const fftw_complex* line = s_spectra[d] + base;
-                            double* sr = s_real.data() + static_cast<std::size_t>(d) * lines;
-                            double* si = s_imag.data() + static_cast<std::size_t>(d) * lines;
+                            double* sr = s_real_data + static_cast<std::size_t>(d) * lines;
+                            double* si = s_imag_data + static_cast<std::size_t>(d) * lines;
                             for (std::size_t kz = 0; kz < lines; ++kz) {
                                 sr[kz] = sign[d] * line[kz][0];
                                 si[kz] = sign[d] * line[kz][1];
@@ -861,10 +870,10 @@ void EigenstrainHalfSpace::Impl::combine() {
                                 line[kz][1] = 0.0;
                             }
                             for (int d = 0; d < 6; ++d) {
-                                const double* mr = m_real.data() + static_cast<std::size_t>(c * 6 + d) * lines;
-                                const double* mi = m_imag.data() + static_cast<std::size_t>(c * 6 + d) * lines;
-                                const double* sr = s_real.data() + static_cast<std::size_t>(d) * lines;
-                                const double* si = s_imag.data() + static_cast<std::size_t>(d) * lines;
+                                const double* mr = m_real_data + static_cast<std::size_t>(c * 6 + d) * lines;
+                                const double* mi = m_imag_data + static_cast<std::size_t>(c * 6 + d) * lines;
+                                const double* sr = s_real_data + static_cast<std::size_t>(d) * lines;
+                                const double* si = s_imag_data + static_cast<std::size_t>(d) * lines;
                                 for (std::size_t kz = 0; kz < lines; ++kz) {
                                     line[kz][0] += mr[kz] * sr[kz] - mi[kz] * si[kz];
                                     line[kz][1] += mr[kz] * si[kz] + mi[kz] * sr[kz];

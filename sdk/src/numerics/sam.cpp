@@ -221,22 +221,26 @@ void SamSolver::summarise(const PlasticState& state, SamResult& result) const {
         }
 }
 
+bool SamSolver::solve_contact(const Field& separation, ContactSettings& contact_settings, const PlasticState& state,
+                              Field& pressure, SamResult& result) {
+    effective_separation_ = separation + plastic_displacement_;
+    if (pressure.rows() != grid_.nx || pressure.cols() != grid_.ny) pressure = grid_.zeros();
+    contact_settings.warm_start = pressure.allFinite() && pressure.sum() > 0.0;
+    const auto clock = std::chrono::steady_clock::now();
+    result.contact = contact_.solve(effective_separation_, contact_settings, pressure);
+    contact_seconds_ += seconds_since(clock);
+    ++result.contact_iterations;
+    if (result.contact.converged) return true;
+    result.failure = "the contact solver did not converge";
+    summarise(state, result);
+    return false;
+}
+
 bool SamSolver::interleaved_step(const Field& separation, const SamSettings& settings, ContactSettings& contact_settings,
                                  PlasticState& state, Field& pressure, bool& first_solve, SamResult& result) {
     for (int iteration = 0;; ++iteration) {
-        effective_separation_ = separation + plastic_displacement_;
-        if (pressure.rows() != grid_.nx || pressure.cols() != grid_.ny) pressure = grid_.zeros();
-        contact_settings.warm_start = pressure.allFinite() && pressure.sum() > 0.0;
+        if (!solve_contact(separation, contact_settings, state, pressure, result)) return false;
         auto clock = std::chrono::steady_clock::now();
-        result.contact = contact_.solve(effective_separation_, contact_settings, pressure);
-        contact_seconds_ += seconds_since(clock);
-        ++result.contact_iterations;
-        if (!result.contact.converged) {
-            result.failure = "the contact solver did not converge";
-            summarise(state, result);
-            return false;
-        }
-        clock = std::chrono::steady_clock::now();
         const double overshoot = evaluate_stress(pressure, settings, state);
         if (first_solve) elastic_yield_ratio_ = overshoot + 1.0;
         first_solve = false;
@@ -297,19 +301,8 @@ SamResult SamSolver::solve(const Field& separation, double previous_load, double
         Field previous_residual = grid_.zeros();
         for (int iteration = 0; iteration < settings.max_contact_iterations; ++iteration) {
             state = start;
-            effective_separation_ = separation + plastic_displacement_;
-            if (pressure.rows() != grid_.nx || pressure.cols() != grid_.ny) pressure = grid_.zeros();
-            contact_settings.warm_start = pressure.allFinite() && pressure.sum() > 0.0;
+            if (!solve_contact(separation, contact_settings, state, pressure, result)) return result;
             auto clock = std::chrono::steady_clock::now();
-            result.contact = contact_.solve(effective_separation_, contact_settings, pressure);
-            contact_seconds_ += seconds_since(clock);
-            ++result.contact_iterations;
-            if (!result.contact.converged) {
-                result.failure = "the contact solver did not converge";
-                summarise(state, result);
-                return result;
-            }
-            clock = std::chrono::steady_clock::now();
             double overshoot = evaluate_stress(pressure, settings, state);
             if (first_solve) elastic_yield_ratio_ = overshoot + 1.0;
             first_solve = false;

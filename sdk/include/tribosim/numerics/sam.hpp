@@ -127,6 +127,10 @@ private:
     void update_plastic_displacement(const PlasticState& state, const SamSettings& settings);
     void summarise(const PlasticState& state, SamResult& result) const;
     bool check_limits(const PlasticState& state, const SamSettings& settings, double overshoot, SamResult& result) const;
+    // contact of the separation plus the plastic displacement, warm-started from `pressure`;
+    // false (failure recorded) when it does not converge
+    bool solve_contact(const Field& separation, ContactSettings& contact_settings, const PlasticState& state,
+                       Field& pressure, SamResult& result);
     bool interleaved_step(const Field& separation, const SamSettings& settings, ContactSettings& contact_settings,
                           PlasticState& state, Field& pressure, bool& first_solve, SamResult& result);
 
