@@ -208,7 +208,9 @@ TEST_CASE("Westergaard periodic sinusoid: partial and full contact", "[polonsky_
     ContactSettings settings;
     settings.tolerance = 1e-13;
     settings.preconditioned = GENERATE(false, true);
-    CAPTURE(settings.preconditioned);
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
 
     SECTION("partial contact, a = lambda / 4") {
         const double mean_pressure = p_star * 0.5;
@@ -321,8 +323,10 @@ TEST_CASE("Stability: a load so small that one node carries it", "[polonsky_keer
     const Field h = sphere_separation(grid, 0.01);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
-    CAPTURE(settings.preconditioned);
+    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 1e-9;
     settings.tolerance = 1e-12;
     Field pressure;
@@ -341,8 +345,10 @@ TEST_CASE("Stability: spiky surface with slopes above 1", "[polonsky_keer][stabi
     h -= h.minCoeff();
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
-    CAPTURE(settings.preconditioned);
+    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 500e6 * grid.area();
     settings.tolerance = 1e-10;
     Field pressure;
@@ -357,8 +363,10 @@ TEST_CASE("Stability: moduli contrast 1:1000 with mu = 0.4 coupling", "[polonsky
     const ElasticPair contrast{210e9, 0.3, 0.21e9, 0.45};
     PolonskyKeerSolver solver(grid, contrast);
     ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
-    CAPTURE(settings.preconditioned);
+    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 5e6 * grid.area();
     settings.tolerance = 1e-10;
     settings.friction_coefficient = 0.4;
@@ -381,8 +389,10 @@ TEST_CASE("Tangential coupling shifts a Hertz pressure forwards on the softer bo
     auto centroid = [&](const ElasticPair& pair, double mu) {
         PolonskyKeerSolver solver(grid, pair);
         ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
-    CAPTURE(settings.preconditioned);
+    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
         settings.load = load;
         settings.tolerance = 1e-12;
         settings.friction_coefficient = mu;
@@ -407,8 +417,10 @@ TEST_CASE("Stability: hardness cap active on most of the contact", "[polonsky_ke
     const Field h = gaussian_surface(grid, 0.05e-6, 8, 3);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
-    CAPTURE(settings.preconditioned);
+    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.hardness = 2e9;
     settings.load = 0.6 * settings.hardness * grid.area();
     settings.tolerance = 1e-10;
@@ -424,8 +436,10 @@ TEST_CASE("Stability: a tolerance that cannot be met is reported as non-converge
     const Field h = gaussian_surface(grid, 0.2e-6, 4, 2);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // both iterations must survive
-    CAPTURE(settings.preconditioned);
+    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
+                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 200e6 * grid.area();
     Field pressure;
     SECTION("thesis tolerance 1e-14 within too few iterations") {
@@ -464,6 +478,48 @@ TEST_CASE("Invalid input is rejected", "[polonsky_keer]") {
     PolonskyKeerSolver line_solver(line, steel_pair);
     settings.control = ContactControl::approach;
     CHECK_THROWS_WITH(line_solver.solve(line.zeros(), settings, pressure), Catch::Contains("line contact"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Direction update across contact-set changes: Polak-Ribiere continuation (Vollebregt 2014)
+// against the Polonsky-Keer restart. Same fixed point, so the same solution. Measured here at
+// tolerance 1e-10: 84 vs 120 iterations plain, 78 vs 108 capped, 30 vs 31 preconditioned.
+
+TEST_CASE("Polak-Ribiere direction update: the restarted iteration's solutions in fewer iterations", "[polonsky_keer][polak_ribiere]") {
+    Grid grid = square_grid(256, 256e-6, Boundary::non_periodic);
+    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
+    const Field h = z.maxCoeff() - z;
+    PolonskyKeerSolver solver(grid, steel_pair);
+    struct Case {
+        const char* name;
+        double hardness;
+        bool preconditioned;
+        double max_iteration_ratio;  // PR / restart
+    };
+    for (const Case& c : {Case{"plain", std::numeric_limits<double>::infinity(), false, 0.8},
+                          Case{"hardness cap on the highest summits", 3e9, false, 0.8},
+                          Case{"preconditioned", std::numeric_limits<double>::infinity(), true, 1.05}}) {
+        CAPTURE(c.name);
+        ContactSettings settings;
+        settings.load = 250e6 * grid.area();
+        settings.tolerance = 1e-10;
+        settings.hardness = c.hardness;
+        settings.preconditioned = c.preconditioned;
+        settings.direction_update = ContactSettings::DirectionUpdate::restart;
+        Field restarted, continued;
+        const ContactResult restart_result = solver.solve(h, settings, restarted);
+        settings.direction_update = ContactSettings::DirectionUpdate::polak_ribiere;
+        const ContactResult result = solver.solve(h, settings, continued);
+        REQUIRE(restart_result.converged);
+        REQUIRE(result.converged);
+        check_solution(solver, h, continued, result, settings);
+        CAPTURE(restart_result.iterations, result.iterations);
+        CHECK((continued - restarted).abs().maxCoeff() <= 1e-7 * restarted.maxCoeff());
+        CHECK(result.contact_points == restart_result.contact_points);
+        CHECK(result.capped_points == restart_result.capped_points);
+        if (std::isfinite(c.hardness)) CHECK(result.capped_points > 0);
+        CHECK(result.iterations <= c.max_iteration_ratio * restart_result.iterations);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,5 +1,5 @@
 // `tribosim bench contact --size N [--threads T] [--tolerance 1e-8] [--seed 1] [--wisdom PATH]
-// [--plan-seconds 30] [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
+// [--plan-seconds 30] [--preconditioned] [--restart] [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
 // rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure,
 // steel on steel), against one bare FFT convolution of the same size made with the same plans,
 // and against a textbook Polonsky-Keer loop on the same surface (plain_*; max |dp| / max p
@@ -187,6 +187,8 @@ int bench_contact(const tribosim::bench::Options& options) {
     settings.tolerance = tolerance;
     settings.max_iterations = 100000;
     settings.preconditioned = options.flag("preconditioned");
+    if (options.flag("restart")) settings.direction_update = ContactSettings::DirectionUpdate::restart;
+    const bool restart = settings.direction_update == ContactSettings::DirectionUpdate::restart;
     Field pressure = grid.zeros();
     // The reference: one bare zero-padded convolution as the standard DC-FFT does it, full 2D
     // in-place r2c + real spectral product + c2r of the padded size, FFTW plans made the same way
@@ -355,7 +357,7 @@ int bench_contact(const tribosim::bench::Options& options) {
 
     std::printf(
         "{\"benchmark\": \"contact\", \"size\": %d, \"threads\": %d, \"tolerance\": %g, \"converged\": %s, "
-        "\"preconditioned_solver\": %s, \"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
+        "\"preconditioned_solver\": %s, \"direction_update\": \"%s\", \"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
         "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"fft_convolution_min_seconds\": %.6g, "
         "\"overhead_ratio\": %.4f, \"solver_convolution_seconds\": %.6g, \"overhead_ratio_own\": %.4f, "
         "\"cpu_seconds\": %.6g, \"cpu_seconds_per_iteration\": %.6g, \"fft_convolution_cpu_seconds\": %.6g, "
@@ -368,7 +370,7 @@ int bench_contact(const tribosim::bench::Options& options) {
         "\"preconditioned_seconds\": %.6g, \"preconditioned_max_pressure_difference\": %.3e, "
         "\"preconditioned_warm_start_iterations\": %d, "
         "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
-        n, threads, tolerance, cold.converged ? "true" : "false", settings.preconditioned ? "true" : "false", cold.iterations, cold.residual, seconds,
+        n, threads, tolerance, cold.converged ? "true" : "false", settings.preconditioned ? "true" : "false", restart ? "restart" : "polak_ribiere", cold.iterations, cold.residual, seconds,
         seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, fft_convolution_min_seconds,
         overhead_ratio, solver_convolution_seconds, overhead_ratio_own, solve_cpu_seconds,
         cpu_seconds_per_iteration, fft_convolution_cpu_seconds, overhead_ratio_cpu, setup_seconds,

@@ -69,22 +69,29 @@ inline double trial_value(double p, double t, double g, bool free, const Step& s
 
 inline bool is_free(double p, double H) { return (p > 0.0) & (p < H); }
 
-// Sums over the free nodes of g - reference (shifted sums keep G accurate near convergence).
+// Sums over the free nodes of g - reference (shifted sums keep G accurate near convergence),
+// and with the last iteration's residual r_old for the Polak-Ribiere factor (0 without it).
 struct GapSums {
     long free = 0;
     double sum = 0.0;
     double sum_squares = 0.0;
-    void add(double shifted) {
+    double cross = 0.0;          // sum (g - reference) r_old
+    double previous_sum = 0.0;   // sum r_old
+    void add(double shifted, double previous) {
         ++free;
         sum += shifted;
         sum_squares += shifted * shifted;
+        cross += shifted * previous;
+        previous_sum += previous;
     }
-    // add(shifted) when `counted`, without a branch
-    void add_if(bool counted, double shifted) {
+    // add(shifted, previous) when `counted`, without a branch
+    void add_if(bool counted, double shifted, double previous) {
         const double weight = static_cast<double>(counted);
         free += counted;
         sum += weight * shifted;
         sum_squares += weight * shifted * shifted;
+        cross += weight * shifted * previous;
+        previous_sum += weight * previous;
     }
 };
 
@@ -212,6 +219,10 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         });
     }
     double* t = direction_.data();
+    const bool polak_ribiere = settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere;
+    if (polak_ribiere && previous_residual_.size() != n) previous_residual_.assign(n, 0.0f);
+    float* r_old = polak_ribiere ? previous_residual_.data() : nullptr;
+    auto previous_at = [r_old](std::size_t c) { return r_old != nullptr ? static_cast<double>(r_old[c]) : 0.0; };
     ContactResult result;
     result.coupling_iterations = 1;
 
@@ -283,7 +294,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
     auto gap_sums = [&](double reference) {
         GapSums sums;
         for (std::size_t c = 0; c < n; ++c)
-            if (p[c] > 0.0 && p[c] < H) sums.add(h[c] + u[c] - reference);
+            if (p[c] > 0.0 && p[c] < H) sums.add(h[c] + u[c] - reference, previous_at(c));
         return sums;
     };
     double reference = load_control ? 0.0 : alpha;
@@ -306,12 +317,16 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         // mean gap of the free set (B-6; for load control it estimates the approach) and G (B-7)
         double gap_mean = reference;
         double G = 0.0;
+        double G_cross = 0.0;  // z . r_old over the free set, for Polak-Ribiere
         if (sums.free > 0) {
             if (load_control) {
-                gap_mean = reference + sums.sum / sums.free;
-                G = std::max(0.0, sums.sum_squares - sums.sum * sums.sum / sums.free);
+                const double shift = sums.sum / sums.free;
+                gap_mean = reference + shift;
+                G = std::max(0.0, sums.sum_squares - sums.sum * shift);
+                G_cross = sums.cross - shift * sums.previous_sum;
             } else {
                 G = sums.sum_squares;
+                G_cross = sums.cross;
             }
         }
         // preconditioned: z = M * g on the free set (mean-free for load control), G = g . z.
@@ -336,7 +351,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
             auto smoothed = convolution_.transform(preconditioner_);
             ++result.convolutions;
             const Eigen::Index stride = smoothed.outerStride();
-            double z_sum = 0.0, gz = 0.0, g_sum = 0.0;
+            double z_sum = 0.0, gz = 0.0, g_sum = 0.0, z_previous = 0.0, previous_sum = 0.0;
             for (int i = 0; i < nx; ++i) {
                 const double* row = smoothed.data() + i * stride;
                 const std::size_t base = static_cast<std::size_t>(i) * ny;
@@ -347,14 +362,22 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                         z_sum += row[j];
                         gz += g * row[j];
                         g_sum += g;
+                        const double previous = previous_at(c);
+                        z_previous += row[j] * previous;
+                        previous_sum += previous;
                     }
                 }
             }
             z_mean = load_control ? z_sum / sums.free : 0.0;
             G = std::max(0.0, gz - z_mean * g_sum);
+            G_cross = z_previous - z_mean * previous_sum;
             use_z = true;
         }
-        const double direction_factor = (!reset_direction && G_old > 0.0) ? G / G_old : 0.0;  // B-8
+        // B-8 (Fletcher-Reeves, restarted after set changes), or Polak-Ribiere with its own
+        // restart at a negative factor
+        double direction_factor = 0.0;
+        if (!reset_direction && G_old > 0.0)
+            direction_factor = polak_ribiere ? std::max(0.0, (G - G_cross) / G_old) : G / G_old;
         G_old = G;
 
         // conjugate direction (B-8, B-9), written to the transform buffer at the same time, and
@@ -409,6 +432,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                     }
                     t[c] = value;
                     row[j] = value;
+                    if (r_old != nullptr) r_old[c] = static_cast<float>((pc > 0.0 && pc < H) ? g : 0.0);
                 }
             }
         }
@@ -480,7 +504,8 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                 corrected = corrected || trial.corrected;
             }
         }
-        reset_direction = entered > 0 || degenerate;  // delta = 0 when nodes entered the contact (B-16)
+        // delta = 0 when nodes entered the contact (B-16); Polak-Ribiere carries on
+        reset_direction = (!polak_ribiere && entered > 0) || degenerate;
 
         // load balance (B-18, B-19: p <- (F_n / F_it) p; the thesis text has the ratio inverted)
         double scale_free = 1.0, scale_capped = 1.0;
@@ -523,7 +548,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                     const std::size_t c = base + j;
                     const double value = new_pressure(c);
                     u[c] = scale_free * (u[c] - step.tau_cg * row[j]);
-                    next.add_if(is_free(value, H), h[c] + u[c] - next_reference);
+                    next.add_if(is_free(value, H), h[c] + u[c] - next_reference, previous_at(c));
                 }
             }
             if (clipped_late) {
@@ -556,7 +581,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                 for (int j = 0; j < ny; ++j) {
                     const std::size_t c = base + j;
                     u[c] = row[j];
-                    next.add_if(is_free(p[c], H), h[c] + u[c] - next_reference);
+                    next.add_if(is_free(p[c], H), h[c] + u[c] - next_reference, previous_at(c));
                 }
             }
         }

@@ -40,7 +40,11 @@ public:
             .boolean("preconditioned",
                      "precondition the conjugate gradient with the inverse Boussinesq operator E* |k| / 2 (Vollebregt "
                      "2014): same solution, 3-5 times fewer iterations; ignored with a hardness cap",
-                     true);
+                     true)
+            .string("direction_update",
+                    "conjugate direction across contact-set changes: polak_ribiere (continued, Vollebregt 2014 "
+                    "bound-constrained CG) or restart (steepest descent after each change, Polonsky & Keer 1999)",
+                    "polak_ribiere", {"polak_ribiere", "restart"});
     }
 
     void configure(const Params& params, const Scene& scene) override {
@@ -56,6 +60,9 @@ public:
         settings_.approach = params.number("approach");
         settings_.tolerance = params.number("tolerance");
         settings_.preconditioned = params.boolean("preconditioned");
+        settings_.direction_update = params.string("direction_update") == "restart"
+                                         ? numerics::ContactSettings::DirectionUpdate::restart
+                                         : numerics::ContactSettings::DirectionUpdate::polak_ribiere;
         settings_.max_iterations = static_cast<int>(params.integer("max_iterations"));
         settings_.friction_coefficient = params.number("friction");
         settings_.shear_coupling = params.boolean("shear_coupling");

@@ -208,3 +208,29 @@ TEST_CASE("Friction field and non-convergence are reported", "[contact.polonsky_
     CHECK(pressure.allFinite());
     CHECK((context.fields.at("shear_traction") - 0.25 * pressure).abs().maxCoeff() == 0.0);
 }
+
+TEST_CASE("Both direction updates give the same Hertz pressure; only those two are accepted", "[contact.polonsky_keer]") {
+    const double radius = 0.01, load = 10.0;
+    const double a = std::cbrt(3.0 * load * radius / (4.0 * 210e9 / (2.0 * (1.0 - 0.09))));
+    TestContext context(make_scene(48, 48, 2.5 * a / 48, Boundary::non_periodic, steel(), steel()));
+    context.fields["height.upper"] = cap_height(context.scene().grid, radius);
+    context.load_value = load;
+    Field pressures[2];
+    int k = 0;
+    for (const char* update : {"restart", "polak_ribiere"}) {
+        PolonskyKeerContact node;
+        node.configure(make_params(PolonskyKeerContact::schema(),
+                                   {{"tolerance", 1e-12}, {"direction_update", std::string(update)}}),
+                       context.scene());
+        node.run(context);
+        REQUIRE(context.converged);
+        CHECK(context.scalar("load") == Approx(load).epsilon(1e-10));
+        pressures[k++] = context.fields.at("pressure");
+    }
+    CHECK((pressures[0] - pressures[1]).abs().maxCoeff() <= 1e-9 * pressures[0].maxCoeff());
+    // the workflow checker rejects any other value (the schema's choices)
+    const ParamSpec* spec = PolonskyKeerContact::schema().find("direction_update");
+    REQUIRE(spec != nullptr);
+    CHECK(spec->choices == std::vector<std::string>{"polak_ribiere", "restart"});
+    CHECK(std::get<std::string>(spec->default_value) == "polak_ribiere");
+}

@@ -42,6 +42,15 @@ struct ContactSettings {
     // rough surfaces. Same solution (same stopping rule). Used only without a hardness cap
     // (with a finite hardness the plain iteration runs).
     bool preconditioned = false;
+    // How the conjugate direction is carried across a change of the contact set. restart:
+    // steepest descent after every change (Polonsky & Keer 1999, B-8, the thesis algorithm).
+    // polak_ribiere: the direction is truncated to the new free set and continued with the
+    // Polak-Ribiere factor max(0, z.(r - r_old) / (z_old . r_old)) (the bound-constrained CG of
+    // Vollebregt 2014, J. Optim. Theory Appl. 162, 931-953), which keeps the iteration from
+    // restarting each time a few nodes enter; one more nx-by-ny field. Same solution (same
+    // stopping rule), 1.1-2.3 times fewer iterations on rough surfaces (docs/performance.md).
+    enum class DirectionUpdate { restart, polak_ribiere };
+    DirectionUpdate direction_update = DirectionUpdate::polak_ribiere;
     // Tangential traction q = mu p along x and its effect on the gap (influence.hpp).
     const Field* friction = nullptr;  // local mu, nx-by-ny; null: friction_coefficient
     double friction_coefficient = 0.0;
@@ -96,6 +105,9 @@ private:
     KernelSpectrum tangential_kernel_;  // made on first coupled solve
     Field displacement_;                // K * p
     Field direction_;                   // conjugate direction t
+    // free-set gap of the last iteration (Polak-Ribiere only); single precision is enough for a
+    // factor that only steers the direction, and keeps the field at 4 bytes per point
+    std::vector<float> previous_residual_;
     KernelSpectrum preconditioner_;     // M = E* |k| / 2, made on the first preconditioned solve
     std::vector<std::uint32_t> leaving_candidates_;  // free nodes near p = 0 (work list)
     // coupled solves only
