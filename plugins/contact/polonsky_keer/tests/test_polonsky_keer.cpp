@@ -229,7 +229,8 @@ TEST_CASE("Both direction updates give the same Hertz pressure; only those two a
     }
     CHECK((pressures[0] - pressures[1]).abs().maxCoeff() <= 1e-9 * pressures[0].maxCoeff());
     // the workflow checker rejects any other value (the schema's choices)
-    const ParamSpec* spec = PolonskyKeerContact::schema().find("direction_update");
+    const ParameterSchema schema = PolonskyKeerContact::schema();
+    const ParamSpec* spec = schema.find("direction_update");
     REQUIRE(spec != nullptr);
     CHECK(spec->choices == std::vector<std::string>{"polak_ribiere", "restart"});
     CHECK(std::get<std::string>(spec->default_value) == "polak_ribiere");
