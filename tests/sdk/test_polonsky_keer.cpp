@@ -431,6 +431,34 @@ TEST_CASE("Stability: hardness cap active on most of the contact", "[polonsky_ke
     CHECK(result.capped_points > result.contact_points / 2);
 }
 
+TEST_CASE("Stability: a warm start whose pressure collapses under the cap falls back to the cold start", "[polonsky_keer][stability]") {
+    // 98 % of the domain capped; a scattered start (half the nodes at H, three free nodes) once
+    // took every pressure to zero in one step and was reported converged with zero load
+    Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
+    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
+    const Field h = z.maxCoeff() - z;
+    PolonskyKeerSolver solver(grid, steel_pair);
+    ContactSettings settings;
+    settings.hardness = 0.5e9;
+    settings.load = 0.98 * settings.hardness * grid.area();
+    settings.tolerance = 1e-10;
+    settings.max_iterations = 5000;
+    Field cold;
+    const ContactResult cold_result = solver.solve(h, settings, cold);
+    REQUIRE(cold_result.converged);
+    std::mt19937 generator(1);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    Field start = grid.zeros();
+    for (Eigen::Index c = 0; c < start.size(); ++c) start.data()[c] = uniform(generator) < 0.5 ? settings.hardness : 0.0;
+    for (int k = 0; k < 3; ++k) start.data()[(k * 7919) % start.size()] = 0.5 * settings.hardness;
+    settings.warm_start = true;
+    const ContactResult result = solver.solve(h, settings, start);
+    REQUIRE(result.converged);
+    check_solution(solver, h, start, result, settings);
+    CHECK(result.capped_points == cold_result.capped_points);
+    CHECK((start - cold).abs().maxCoeff() <= 1e-7 * settings.hardness);
+}
+
 TEST_CASE("Stability: a tolerance that cannot be met is reported as non-convergence", "[polonsky_keer][stability]") {
     const Grid grid = square_grid(32, 32e-6, Boundary::non_periodic);
     const Field h = gaussian_surface(grid, 0.2e-6, 4, 2);
@@ -554,6 +582,40 @@ TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, i
     CHECK(warm.iterations < result.iterations);
 }
 
+TEST_CASE("Preconditioned under a hardness cap: the plain iteration's capped set in fewer iterations", "[polonsky_keer][preconditioned]") {
+    Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
+    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
+    const Field h = z.maxCoeff() - z;
+    PolonskyKeerSolver solver(grid, steel_pair);
+    struct Case {
+        double hardness, nominal_pressure;  // Pa
+        double max_iteration_ratio;         // preconditioned / plain
+    };
+    // 4 %, 13 % and (last) 98 % of the domain capped; in the last the plain check that follows
+    // the preconditioned iteration does most of the work
+    for (const Case& c : {Case{3e9, 250e6, 0.6}, Case{1.5e9, 250e6, 0.6}, Case{0.5e9, 490e6, 1.5}}) {
+        CAPTURE(c.hardness, c.nominal_pressure);
+        ContactSettings settings;
+        settings.load = c.nominal_pressure * grid.area();
+        settings.hardness = c.hardness;
+        settings.tolerance = 1e-10;
+        settings.max_iterations = 20000;
+        Field plain, preconditioned;
+        const ContactResult plain_result = solver.solve(h, settings, plain);
+        settings.preconditioned = true;
+        const ContactResult result = solver.solve(h, settings, preconditioned);
+        REQUIRE(plain_result.converged);
+        REQUIRE(result.converged);
+        check_solution(solver, h, preconditioned, result, settings);
+        CAPTURE(plain_result.iterations, result.iterations, plain_result.capped_points, result.capped_points);
+        CHECK(result.capped_points > 0);
+        CHECK(result.capped_points == plain_result.capped_points);
+        CHECK(result.contact_points == plain_result.contact_points);
+        CHECK((preconditioned - plain).abs().maxCoeff() <= 1e-7 * plain.maxCoeff());
+        CHECK(result.iterations <= c.max_iteration_ratio * plain_result.iterations);
+    }
+}
+
 TEST_CASE("Preconditioned: Hertz point contact, hardness cap and approach control", "[polonsky_keer][preconditioned]") {
     const double radius = 0.01, load = 10.0;
     const Hertz reference = hertz_point(load, radius, steel_pair.composite_modulus());
@@ -577,8 +639,9 @@ TEST_CASE("Preconditioned: Hertz point contact, hardness cap and approach contro
             CHECK(preconditioned.maxCoeff() == Approx(reference.p0).epsilon(0.02));
             CHECK(result.iterations < plain_result.iterations);
         } else {
-            // a finite hardness runs the plain iteration
-            CHECK(result.iterations == plain_result.iterations);
+            CHECK(result.capped_points == plain_result.capped_points);
+            CHECK(preconditioned.maxCoeff() == hardness);
+            CHECK(result.iterations < plain_result.iterations);
         }
         // approach control at the approach of the load-controlled solution gives its load
         ContactSettings approach = settings;

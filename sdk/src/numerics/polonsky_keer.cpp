@@ -205,9 +205,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
     const double* h = separation.data();
     double* p = pressure.data();
     double* u = displacement_.data();
-    // With a finite hardness the preconditioned step is not a descent step on the cap (tested:
-    // it settles on a wrong capped set), so the plain iteration is used there.
-    const bool preconditioned = settings.preconditioned && !std::isfinite(settings.hardness);
+    const bool preconditioned = settings.preconditioned;
     if (preconditioned && preconditioner_.empty()) {
         // M = E* |k| / 2, the inverse of the Boussinesq spectrum 2 / (E* |k|); the lowest
         // frequency of the padded grid stands in for k = 0 (the mean is removed anyway)
@@ -309,15 +307,31 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
     const int refresh_interval = 50;  // recompute u = K * p at least this often (rounding drift)
     int since_refresh = 0;
     double tau_previous = 1.0 / self_compliance_;
+    // Pa/m: the pressure per unit gap a node re-entering from a bound gets (B-16). It is the CG
+    // step of the plain iteration; preconditioned, the step acts on z ~ M g, so it is converted
+    // with the free-set ratio (g . z) / (g . g) (a step in the wrong units left capped nodes
+    // that should leave the cap almost in place, and the step-size criterion then stopped the
+    // iteration on a wrong capped set).
+    double gap_step = 1.0 / self_compliance_;
     const bool finite_hardness = std::isfinite(H);
     const double clip_window_factor = 4.0;
 
+    // Preconditioned under the cap: a residual that has not improved for this many iterations
+    // hands over to the plain iteration (seen when nearly the whole domain is capped and the
+    // free set is a few nodes; the plain iteration then converges, the preconditioned one
+    // thrashes between capped and free nodes).
+    const int stall_iterations = 10;
+    double best_residual = std::numeric_limits<double>::infinity();
+    int best_iteration = 0;
+    bool stalled = false;
+    bool collapsed = false;
     for (int iteration = 1; iteration <= settings.max_iterations; ++iteration) {
         result.iterations = iteration;
         // mean gap of the free set (B-6; for load control it estimates the approach) and G (B-7)
         double gap_mean = reference;
         double G = 0.0;
         double G_cross = 0.0;  // z . r_old over the free set, for Polak-Ribiere
+        double gap_squares = 0.0;  // g . g over the free set (G before preconditioning)
         if (sums.free > 0) {
             if (load_control) {
                 const double shift = sums.sum / sums.free;
@@ -369,6 +383,7 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
                 }
             }
             z_mean = load_control ? z_sum / sums.free : 0.0;
+            gap_squares = G;
             G = std::max(0.0, gz - z_mean * g_sum);
             G_cross = z_previous - z_mean * previous_sum;
             use_z = true;
@@ -460,13 +475,14 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         if (denominator > 0.0 && gap_direction > 0.0 && std::isfinite(gap_direction / denominator)) {
             step.tau_cg = gap_direction / denominator;
             tau_previous = step.tau_cg;
+            gap_step = use_z ? (gap_squares > 0.0 ? step.tau_cg * G / gap_squares : gap_step) : step.tau_cg;
         } else {
             // G = 0: the free set is solved, only set changes remain. Otherwise the direction
             // lost conjugacy to rounding: no step now, steepest descent next.
             step.tau_cg = 0.0;
             degenerate = G > 0.0;
         }
-        step.tau_overlap = tau_previous;
+        step.tau_overlap = gap_step;
 
         // trial pressures, their sum and the set changes (B-15 ... B-17). When the step stays
         // inside the window of the listed nodes and no node reaches H (with a margin for
@@ -591,8 +607,25 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         const double residual = load_control ? change / target : (pressure_sum > 0.0 ? change / pressure_sum : 0.0);
         result.residual = residual;
         if (!std::isfinite(residual)) break;  // reported as not converged
-        if (residual <= settings.tolerance && !degenerate) {
+        // a load-controlled iteration whose pressure vanished cannot recover (no free node, no
+        // overlap left to enter; seen from a scattered capped start): a warm start is dropped for
+        // the cold one, a cold start reports non-convergence, never a zero-load solution
+        if (load_control && !(pressure_sum > 0.0)) {
+            result.residual = 1.0;
+            collapsed = true;
+            break;
+        }
+        // converged: small change and, with load control, the load carried
+        const bool balanced = !load_control || std::abs(pressure_sum - target) <= 1e-9 * target;
+        if (residual <= settings.tolerance && !degenerate && balanced) {
             result.converged = true;
+            break;
+        }
+        if (residual < best_residual) {
+            best_residual = residual;
+            best_iteration = iteration;
+        } else if (preconditioned && finite_hardness && iteration - best_iteration >= stall_iterations) {
+            stalled = true;
             break;
         }
     }
@@ -631,6 +664,27 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         result.capped_points += p[c] >= H;
     }
     result.load = pressure_sum * cell_area;
+    if (collapsed && have_guess) {
+        const int iterations = result.iterations, convolutions = result.convolutions;
+        result = solve_normal(separation, settings, false, pressure);
+        result.iterations += iterations;
+        result.convolutions += convolutions;
+        return result;
+    }
+    if (preconditioned && finite_hardness && (result.converged || stalled)) {
+        // Under the cap the preconditioned iteration is checked by the plain one, started from
+        // its result: one iteration when the capped set is right, and the plain iteration's
+        // answer when it is not or when the preconditioned one stalled.
+        ContactSettings plain = settings;
+        plain.preconditioned = false;
+        // a stalled state is no start: the plain iteration then starts afresh
+        const ContactResult check = solve_normal(separation, plain, !stalled, pressure);
+        const int iterations = result.iterations + check.iterations;
+        const int convolutions = result.convolutions + check.convolutions;
+        result = check;
+        result.iterations = iterations;
+        result.convolutions = convolutions;
+    }
     return result;
 }
 

@@ -39,7 +39,7 @@ public:
             .boolean("warm_start", "start from the previous increment's pressure", true)
             .boolean("preconditioned",
                      "precondition the conjugate gradient with the inverse Boussinesq operator E* |k| / 2 (Vollebregt "
-                     "2014): same solution, 3-5 times fewer iterations; ignored with a hardness cap",
+                     "2014): same solution, 2-5 times fewer iterations (with a hardness cap checked by the plain iteration)",
                      true)
             .string("direction_update",
                     "conjugate direction across contact-set changes: polak_ribiere (continued, Vollebregt 2014 "

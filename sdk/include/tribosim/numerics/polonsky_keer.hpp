@@ -39,8 +39,9 @@ struct ContactSettings {
     // Precondition the conjugate gradient with the inverse of the Boussinesq operator,
     // M = E* |k| / 2 in Fourier space, applied to the free-set gap (Vollebregt 2014, J. Comput.
     // Phys. 257, 333-351): one more convolution per iteration, 3-5 times fewer iterations on
-    // rough surfaces. Same solution (same stopping rule). Used only without a hardness cap
-    // (with a finite hardness the plain iteration runs).
+    // rough surfaces. Same solution (same stopping rule). Under a hardness cap the plain
+    // iteration follows from the preconditioned result as a check (one iteration when the capped
+    // set is right), and takes over when the preconditioned one stalls.
     bool preconditioned = false;
     // How the conjugate direction is carried across a change of the contact set. restart:
     // steepest descent after every change (Polonsky & Keer 1999, B-8, the thesis algorithm).
