@@ -664,26 +664,23 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         result.capped_points += p[c] >= H;
     }
     result.load = pressure_sum * cell_area;
-    if (collapsed && have_guess) {
+    // a second solve that replaces this result, its work counted with this one's
+    auto continue_with = [&](const ContactSettings& next_settings, bool next_warm) {
         const int iterations = result.iterations, convolutions = result.convolutions;
-        result = solve_normal(separation, settings, false, pressure);
+        result = solve_normal(separation, next_settings, next_warm, pressure);
         result.iterations += iterations;
         result.convolutions += convolutions;
-        return result;
-    }
-    if (preconditioned && finite_hardness && (result.converged || stalled)) {
+    };
+    if (collapsed && have_guess) {
+        continue_with(settings, false);
+    } else if (preconditioned && finite_hardness && (result.converged || stalled)) {
         // Under the cap the preconditioned iteration is checked by the plain one, started from
         // its result: one iteration when the capped set is right, and the plain iteration's
-        // answer when it is not or when the preconditioned one stalled.
+        // answer when it is not or when the preconditioned one stalled (a stalled state is no
+        // start: the plain iteration then starts afresh).
         ContactSettings plain = settings;
         plain.preconditioned = false;
-        // a stalled state is no start: the plain iteration then starts afresh
-        const ContactResult check = solve_normal(separation, plain, !stalled, pressure);
-        const int iterations = result.iterations + check.iterations;
-        const int convolutions = result.convolutions + check.convolutions;
-        result = check;
-        result.iterations = iterations;
-        result.convolutions = convolutions;
+        continue_with(plain, !stalled);
     }
     return result;
 }
