@@ -73,6 +73,14 @@ double observed_order(double coarse_error, double fine_error) { return std::log2
 
 }  // namespace
 
+namespace {
+// separation of the benchmark's Gaussian rough surface (Rq 0.27 um, correlation length 20 um)
+Field benchmark_separation(const Grid& grid) {
+    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
+    return z.maxCoeff() - z;
+}
+}  // namespace
+
 TEST_CASE("Hertz point contact: p0, a and approach converge at second order", "[polonsky_keer][hertz]") {
     const double radius = 0.01, load = 10.0;
     const Hertz reference = hertz_point(load, radius, steel_pair.composite_modulus());
@@ -276,8 +284,7 @@ TEST_CASE("Hardness cap: p <= H, load balanced, plastic depression, too high a l
 
 TEST_CASE("Warm start: re-solving after a small load change takes fewer iterations", "[polonsky_keer][warm]") {
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
-    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
-    const Field h = z.maxCoeff() - z;
+    const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.load = 250e6 * grid.area();
@@ -435,8 +442,7 @@ TEST_CASE("Stability: a warm start whose pressure collapses under the cap falls 
     // 56 % of the domain capped; a scattered start (half the nodes at H, three free nodes)
     // once took every pressure to zero in one step and was reported converged with zero load
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
-    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
-    const Field h = z.maxCoeff() - z;
+    const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.hardness = 1e9;
@@ -465,8 +471,7 @@ TEST_CASE("Stability: 98 % of the domain capped, preconditioned", "[polonsky_kee
     // (111-259 measured), so either outcome of the contract is accepted: converged with the
     // load carried and the plain iteration's capped set, or reported non-convergence.
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
-    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
-    const Field h = z.maxCoeff() - z;
+    const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.hardness = 0.5e9;
@@ -543,8 +548,7 @@ TEST_CASE("Invalid input is rejected", "[polonsky_keer]") {
 
 TEST_CASE("Polak-Ribiere direction update: the restarted iteration's solutions in fewer iterations", "[polonsky_keer][polak_ribiere]") {
     Grid grid = square_grid(256, 256e-6, Boundary::non_periodic);
-    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
-    const Field h = z.maxCoeff() - z;
+    const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
     struct Case {
         const char* name;
@@ -583,8 +587,7 @@ TEST_CASE("Polak-Ribiere direction update: the restarted iteration's solutions i
 
 TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, in far fewer iterations", "[polonsky_keer][preconditioned]") {
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
-    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
-    const Field h = z.maxCoeff() - z;
+    const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.load = 250e6 * grid.area();
@@ -612,8 +615,7 @@ TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, i
 
 TEST_CASE("Preconditioned under a hardness cap: the plain iteration's capped set in fewer iterations", "[polonsky_keer][preconditioned]") {
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
-    const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
-    const Field h = z.maxCoeff() - z;
+    const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
     struct Case {
         double hardness, nominal_pressure;  // Pa
