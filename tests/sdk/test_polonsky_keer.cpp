@@ -79,6 +79,16 @@ Field benchmark_separation(const Grid& grid) {
     const Field z = gaussian_random_surface(grid, 0.27e-6, 20e-6, 1);
     return z.maxCoeff() - z;
 }
+
+// load control under a hardness cap H (Pa): the load is `load_fraction` x H x domain area
+ContactSettings capped_settings(const Grid& grid, double hardness, double load_fraction, int max_iterations = 10000) {
+    ContactSettings settings;
+    settings.hardness = hardness;
+    settings.load = load_fraction * hardness * grid.area();
+    settings.tolerance = 1e-10;
+    settings.max_iterations = max_iterations;
+    return settings;
+}
 }  // namespace
 
 TEST_CASE("Hertz point contact: p0, a and approach converge at second order", "[polonsky_keer][hertz]") {
@@ -423,14 +433,11 @@ TEST_CASE("Stability: hardness cap active on most of the contact", "[polonsky_ke
     const Grid grid = square_grid(48, 48e-6, Boundary::non_periodic);
     const Field h = gaussian_surface(grid, 0.05e-6, 8, 3);
     PolonskyKeerSolver solver(grid, steel_pair);
-    ContactSettings settings;
+    ContactSettings settings = capped_settings(grid, 2e9, 0.6);
     settings.preconditioned = GENERATE(false, true);  // every iteration must survive
     settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
                                          ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
-    settings.hardness = 2e9;
-    settings.load = 0.6 * settings.hardness * grid.area();
-    settings.tolerance = 1e-10;
     Field pressure;
     const ContactResult result = solver.solve(h, settings, pressure);
     REQUIRE(result.converged);
@@ -444,11 +451,7 @@ TEST_CASE("Stability: a warm start whose pressure collapses under the cap falls 
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
     const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
-    ContactSettings settings;
-    settings.hardness = 1e9;
-    settings.load = 0.6 * settings.hardness * grid.area();
-    settings.tolerance = 1e-10;
-    settings.max_iterations = 5000;
+    ContactSettings settings = capped_settings(grid, 1e9, 0.6, 5000);
     Field cold;
     const ContactResult cold_result = solver.solve(h, settings, cold);
     REQUIRE(cold_result.converged);
@@ -473,11 +476,7 @@ TEST_CASE("Stability: 98 % of the domain capped, preconditioned", "[polonsky_kee
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
     const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
-    ContactSettings settings;
-    settings.hardness = 0.5e9;
-    settings.load = 0.98 * settings.hardness * grid.area();
-    settings.tolerance = 1e-10;
-    settings.max_iterations = 2000;
+    ContactSettings settings = capped_settings(grid, 0.5e9, 0.98, 2000);
     Field plain, preconditioned;
     const ContactResult plain_result = solver.solve(h, settings, plain);
     settings.preconditioned = true;
