@@ -7,6 +7,7 @@
 #include <set>
 #include <unistd.h>
 
+#include "node_context.hpp"
 #include "tribosim/errors.hpp"
 
 namespace tribosim::kernel {
@@ -19,111 +20,12 @@ double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-struct LoopState {
-    double load = 0.0;
-    double sliding_increment = 0.0;
-    double sliding_distance = 0.0;
-    double time = 0.0;
-    double time_step = 0.0;
-    int increment = 0;
-    int coupling_iteration = 0;
-};
-
 // A node failed at run time (not a solver convergence problem).
 struct NodeFailure : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 struct NotConverged : std::runtime_error {
     using std::runtime_error::runtime_error;
-};
-
-bool contains(const std::vector<std::string>& list, const std::string& name) {
-    return std::find(list.begin(), list.end(), name) != list.end();
-}
-
-class Context final : public NodeContext {
-public:
-    Context(Store& store, const Model& model, const ModelNode& node, const LoopState& loop, NodeStats& stats,
-            RunResult& result, const std::set<std::string>& wanted, spdlog::logger& logger)
-        : store_(store), model_(model), node_(node), loop_(loop), stats_(stats), result_(result), wanted_(wanted),
-          logger_(logger) {}
-
-    const Scene& scene() const override { return model_.workflow.scene; }
-
-    bool has_field(const std::string& name) const override { return store_.fields.count(name) != 0; }
-    const Field& field(const std::string& name) const override {
-        check_readable(name);
-        auto it = store_.fields.find(name);
-        if (it == store_.fields.end())
-            throw std::runtime_error("field '" + name + "' is not available (yet); check has_field() first");
-        return it->second;
-    }
-    Field& output(const std::string& name) override {
-        check_writable(name);
-        auto it = store_.fields.find(name);
-        if (it == store_.fields.end()) it = store_.fields.emplace(name, scene().grid.zeros()).first;
-        return it->second;
-    }
-    bool has_volume(const std::string& name) const override { return store_.volumes.count(name) != 0; }
-    const VolumeField& volume(const std::string& name) const override {
-        check_readable(name);
-        auto it = store_.volumes.find(name);
-        if (it == store_.volumes.end()) throw std::runtime_error("volume field '" + name + "' is not available (yet)");
-        return it->second;
-    }
-    VolumeField& volume_output(const std::string& name) override {
-        check_writable(name);
-        return store_.volumes[name];
-    }
-
-    double load() const override { return loop_.load; }
-    double sliding_increment() const override { return loop_.sliding_increment; }
-    double sliding_distance() const override { return loop_.sliding_distance; }
-    double time() const override { return loop_.time; }
-    double time_step() const override { return loop_.time_step; }
-    int increment() const override { return loop_.increment; }
-    int coupling_iteration() const override { return loop_.coupling_iteration; }
-
-    void set_scalar(const std::string& quantity, double value) override {
-        store_.scalars[node_.spec.id + "." + quantity] = value;
-    }
-    void report_convergence(int iterations, double residual, bool converged) override {
-        stats_.iterations = iterations;
-        stats_.residual = residual;
-        stats_.converged = converged;
-        stats_.reported = true;
-    }
-    bool wanted(const std::string& quantity) const override { return wanted_.count(quantity) != 0; }
-    void warn(const std::string& message) override {
-        std::string text = node_.spec.id + ": " + message;
-        if (!contains(result_.warnings, text)) {
-            result_.warnings.push_back(text);
-            logger_.warn(text);
-        }
-    }
-    void debug(const std::string& message) override { logger_.debug("{}: {}", node_.spec.id, message); }
-
-private:
-    void check_readable(const std::string& name) const {
-        const NodeIo& io = node_.io;
-        if (contains(io.reads, name) || contains(io.optional_reads, name) || contains(io.lagged_reads, name) ||
-            contains(io.writes, name) || contains(io.adds, name))
-            return;
-        throw std::logic_error("reads '" + name + "', which its io() does not declare");
-    }
-    void check_writable(const std::string& name) const {
-        if (contains(node_.io.writes, name) || contains(node_.io.adds, name)) return;
-        throw std::logic_error("writes '" + name + "', which its io() does not declare");
-    }
-
-    Store& store_;
-    const Model& model_;
-    const ModelNode& node_;
-    const LoopState& loop_;
-    NodeStats& stats_;
-    RunResult& result_;
-    const std::set<std::string>& wanted_;
-    spdlog::logger& logger_;
 };
 
 class Progress {
