@@ -53,7 +53,7 @@ int scaffold_plugin(const std::string& kind, const std::string& name, const std:
                "        context.output(\"" + name + "_field\") = coefficient_ * context.field(\"pressure\");\n"
                "        context.set_scalar(\"max\", context.output(\"" + name + "_field\").maxCoeff());\n    }\n\n"
                "private:\n    double coefficient_ = 1.0;\n};\n\n}  // namespace\n\n"
-               "TRIBOSIM_PLUGIN(Plugin, \"" + kind + "\", \"" + full + "\", \"0.1.0\", \"describe it in one line\")\n");
+               "TRIBOSIM_PLUGIN(Plugin, \"" + name + "\", \"0.1.0\", \"describe it in one line\")\n");
     write_text(root / "tests" / ("test_" + name + ".cpp"),
                "#define CATCH_CONFIG_MAIN\n#include <catch2/catch.hpp>\n\n"
                "TEST_CASE(\"" + full + " matches its closed-form case\") {\n"

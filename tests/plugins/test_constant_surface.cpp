@@ -25,4 +25,4 @@ private:
 };
 }  // namespace
 
-TRIBOSIM_PLUGIN(ConstantSurface, "surface", "surface.test_constant", "1.0.0", "constant height (test)")
+TRIBOSIM_PLUGIN(ConstantSurface, "test_constant", "1.0.0", "constant height (test)")

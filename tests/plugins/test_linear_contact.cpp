@@ -41,4 +41,4 @@ private:
 };
 }  // namespace
 
-TRIBOSIM_PLUGIN(LinearContact, "contact", "contact.test_linear", "1.0.0", "uniform pressure (test)")
+TRIBOSIM_PLUGIN(LinearContact, "test_linear", "1.0.0", "uniform pressure (test)")

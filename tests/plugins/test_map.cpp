@@ -41,7 +41,7 @@ private:
 }  // namespace
 
 #if TEST_MAP_KIND == 1
-TRIBOSIM_PLUGIN(AffineMap, "thermal", "thermal.test_map", "1.0.0", "affine map of mean friction (test)")
+TRIBOSIM_PLUGIN(AffineMap, "test_map", "1.0.0", "affine map of mean friction (test)")
 #else
-TRIBOSIM_PLUGIN(AffineMap, "friction", "friction.test_map", "1.0.0", "affine map of mean temperature (test)")
+TRIBOSIM_PLUGIN(AffineMap, "test_map", "1.0.0", "affine map of mean temperature (test)")
 #endif

@@ -25,7 +25,7 @@ private:
     double rate_ = 0;
     std::string field_;
 };
-TRIBOSIM_PLUGIN(UniformWear, "wear", "wear.test_uniform", "1.0.0", "uniform cumulative wear (test)")
+TRIBOSIM_PLUGIN(UniformWear, "test_uniform", "1.0.0", "uniform cumulative wear (test)")
 #else
 class Threshold final : public tribosim::Criterion {
 public:
@@ -50,6 +50,6 @@ public:
 private:
     double threshold_ = 1.0;
 };
-TRIBOSIM_PLUGIN(Threshold, "criterion", "criterion.test_threshold", "1.0.0", "mean pressure threshold (test)")
+TRIBOSIM_PLUGIN(Threshold, "test_threshold", "1.0.0", "mean pressure threshold (test)")
 #endif
 }  // namespace

@@ -4,15 +4,21 @@
 // Every plugin library exports exactly one entry point (a Boost.DLL alias named
 // `tribosim_plugin_info`) returning a pointer to a PluginInfo. The first member is the
 // ABI version so that the loader can read and check it before it trusts anything else.
+#include <concepts>
 #include <cstddef>
 #include <memory>
+#include <string>
+#include <string_view>
+#include <type_traits>
 
 #include <boost/dll/alias.hpp>
 
 namespace tribosim {
 
-// Bump on any change to a type that crosses the library boundary (sdk headers).
-inline constexpr int kAbiVersion = 1;
+// Bump on any change to a type that crosses the library boundary (the contract headers of sdk/).
+// 2: kind derived from the interface (TRIBOSIM_PLUGIN without a kind argument); NodeIo and
+//    NodeContext extended.
+inline constexpr int kAbiVersion = 2;
 
 class Plugin;
 class ParameterSchema;
@@ -28,15 +34,25 @@ struct PluginInfo {
     std::unique_ptr<Plugin> (*create)();       // factory
 };
 
+// A class TRIBOSIM_PLUGIN can register: it derives from one kind interface of kinds.hpp, which
+// gives it `kind_name`.
+template <class T>
+concept RegistrablePlugin = std::is_base_of_v<Plugin, T> && requires {
+    { T::kind_name } -> std::convertible_to<std::string_view>;
+};
+
 }  // namespace tribosim
 
-// Declares the entry point of a plugin library. `Class` derives from one of the kind
-// interfaces in kinds.hpp and has a static `schema()` returning its ParameterSchema.
+// Declares the entry point of a plugin library: TRIBOSIM_PLUGIN(Class, "name", "1.0.0", "summary").
+// `Class` derives from one of the kind interfaces in kinds.hpp (its kind is taken from there, the
+// full name is "<kind>.<name>") and has a static `schema()` returning its ParameterSchema.
 //
 // The entry functions have internal linkage on purpose: static locals of inline functions are
 // merged across every loaded library (STB_GNU_UNIQUE), which would make all plugins share one
 // PluginInfo. Keep plugin classes in an anonymous namespace for the same reason.
-#define TRIBOSIM_PLUGIN(Class, Kind, Name, Version, Summary)                                  \
+#define TRIBOSIM_PLUGIN(Class, Name, Version, Summary)                                        \
+    static_assert(::tribosim::RegistrablePlugin<Class>,                                       \
+                  "TRIBOSIM_PLUGIN: " #Class " must derive from a kind interface of tribosim/kinds.hpp"); \
     namespace {                                                                               \
     namespace tribosim_plugin_entry {                                                         \
     std::unique_ptr<::tribosim::Plugin> create_instance() {                                   \
@@ -47,10 +63,11 @@ struct PluginInfo {
         return schema;                                                                        \
     }                                                                                         \
     const ::tribosim::PluginInfo* plugin_info() {                                             \
+        static const std::string full_name = std::string(Class::kind_name) + "." + Name;     \
         static const ::tribosim::PluginInfo info{::tribosim::kAbiVersion,                     \
                                                  sizeof(::tribosim::PluginInfo),              \
-                                                 Kind,                                        \
-                                                 Name,                                        \
+                                                 Class::kind_name.data(),                     \
+                                                 full_name.c_str(),                           \
                                                  Version,                                     \
                                                  Summary,                                     \
                                                  &schema_instance,                            \

@@ -1,7 +1,9 @@
 #pragma once
 // The stable interfaces, one per plugin kind. Each contract says what the kind reads and
-// writes (names in node.hpp). All quantities SI.
+// writes (names in node.hpp). All quantities SI. Each interface names its kind once
+// (`kind_name`): TRIBOSIM_PLUGIN derives the plugin's full name "<kind>.<name>" from it.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tribosim/node.hpp"
@@ -12,6 +14,7 @@ namespace tribosim {
 class SurfaceModel : public ProcessNode {
 public:
     ~SurfaceModel() override;
+    static constexpr std::string_view kind_name = "surface";
     Phase phase() const override { return Phase::setup; }
 };
 
@@ -23,12 +26,14 @@ public:
 class ContactModel : public ProcessNode {
 public:
     ~ContactModel() override;
+    static constexpr std::string_view kind_name = "contact";
 };
 
 // stress: reads pressure (and shear_traction); writes stress.* and von_mises volumes.
 class StressModel : public ProcessNode {
 public:
     ~StressModel() override;
+    static constexpr std::string_view kind_name = "stress";
 };
 
 // thermal: reads heat sources from pressure, friction_coefficient and the body speeds;
@@ -36,12 +41,14 @@ public:
 class ThermalModel : public ProcessNode {
 public:
     ~ThermalModel() override;
+    static constexpr std::string_view kind_name = "thermal";
 };
 
 // friction: reads temperatures and/or layer state; writes friction_coefficient.
 class FrictionLaw : public ProcessNode {
 public:
     ~FrictionLaw() override;
+    static constexpr std::string_view kind_name = "friction";
 };
 
 // wear: reads pressure (strains, temperatures) and the sliding increment; adds to
@@ -49,18 +56,21 @@ public:
 class WearLaw : public ProcessNode {
 public:
     ~WearLaw() override;
+    static constexpr std::string_view kind_name = "wear";
 };
 
 // criterion: reads fields; scalars `failed` (0/1) and `margin` (>0 safe, <0 failed).
 class Criterion : public ProcessNode {
 public:
     ~Criterion() override;
+    static constexpr std::string_view kind_name = "criterion";
 };
 
 // hardness_profile: hardness and yield stress against depth below the surface.
 class HardnessProfile : public ServicePlugin {
 public:
     ~HardnessProfile() override;
+    static constexpr std::string_view kind_name = "hardness_profile";
     virtual double hardness(double depth) const = 0;      // Pa at depth (m)
     virtual double yield_stress(double depth) const = 0;  // Pa at depth (m)
 };
@@ -69,6 +79,7 @@ public:
 class GrowthModel : public ServicePlugin {
 public:
     ~GrowthModel() override;
+    static constexpr std::string_view kind_name = "growth";
     virtual double thickness(double time, double temperature) const = 0;  // m
     // time to grow from zero to `thickness` at `temperature` (inverse of thickness()), s
     virtual double time_to_grow(double thickness, double temperature) const = 0;
@@ -82,6 +93,7 @@ struct LayerProperties {
 class LayerMaterial : public ServicePlugin {
 public:
     ~LayerMaterial() override;
+    static constexpr std::string_view kind_name = "layer_material";
     virtual LayerProperties properties(double pressure, double temperature) const = 0;
 };
 

@@ -2,6 +2,6 @@
 
 #include "tribosim/abi.hpp"
 
-TRIBOSIM_PLUGIN(tribosim::contact::PolonskyKeerContact, "contact", "contact.polonsky_keer", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::contact::PolonskyKeerContact, "polonsky_keer", "1.0.0",
                 "Elastic rough-surface normal contact: Polonsky-Keer conjugate gradient with DC-FFT, hardness cap, "
                 "line-contact compensation")

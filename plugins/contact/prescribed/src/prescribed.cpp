@@ -2,6 +2,6 @@
 
 #include "tribosim/abi.hpp"
 
-TRIBOSIM_PLUGIN(tribosim::contact::PrescribedContact, "contact", "contact.prescribed", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::contact::PrescribedContact, "prescribed", "1.0.0",
                 "Prescribed contact pressure (uniform rectangle, Hertz ellipse or strip, or from a file) for "
                 "validating downstream models")

@@ -169,5 +169,5 @@ void SamContact::write_outputs(NodeContext& context, const numerics::SamResult& 
 
 }  // namespace tribosim::contact_sam
 
-TRIBOSIM_PLUGIN(tribosim::contact_sam::SamContact, "contact", "contact.sam", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::contact_sam::SamContact, "sam", "1.0.0",
                 "elastic-plastic contact: Polonsky-Keer + eigenstrain cuboids, Swift hardening, return mapping (SAM)")

@@ -50,5 +50,5 @@ void AreaAboveTemperature::run(NodeContext& context) {
 
 }  // namespace tribosim::criterion
 
-TRIBOSIM_PLUGIN(tribosim::criterion::AreaAboveTemperature, "criterion", "criterion.area_above_temperature", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::criterion::AreaAboveTemperature, "area_above_temperature", "1.0.0",
                 "failed when more than a fraction of the contact area exceeds the critical temperature (Paper C)")

@@ -38,5 +38,5 @@ void FrictionAbove::run(NodeContext& context) {
 
 }  // namespace tribosim::criterion
 
-TRIBOSIM_PLUGIN(tribosim::criterion::FrictionAbove, "criterion", "criterion.friction_above", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::criterion::FrictionAbove, "friction_above", "1.0.0",
                 "failed when the overall friction coefficient exceeds a limit (Paper D, 0.15)")

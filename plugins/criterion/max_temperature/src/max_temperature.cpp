@@ -43,5 +43,5 @@ void MaxTemperature::run(NodeContext& context) {
 
 }  // namespace tribosim::criterion
 
-TRIBOSIM_PLUGIN(tribosim::criterion::MaxTemperature, "criterion", "criterion.max_temperature", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::criterion::MaxTemperature, "max_temperature", "1.0.0",
                 "Blok: failed when the maximum contact temperature exceeds the critical temperature")

@@ -21,5 +21,5 @@ void ConstantFriction::run(NodeContext& context) {
 
 }  // namespace tribosim::friction
 
-TRIBOSIM_PLUGIN(tribosim::friction::ConstantFriction, "friction", "friction.constant", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::friction::ConstantFriction, "constant", "1.0.0",
                 "uniform coefficient of friction")

@@ -61,5 +61,5 @@ void ThermalSwitchFriction::run(NodeContext& context) {
 
 }  // namespace tribosim::friction
 
-TRIBOSIM_PLUGIN(tribosim::friction::ThermalSwitchFriction, "friction", "friction.thermal_switch", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::friction::ThermalSwitchFriction, "thermal_switch", "1.0.0",
                 "local friction switch mu_low/mu_high at the critical contact temperature (Paper D)")

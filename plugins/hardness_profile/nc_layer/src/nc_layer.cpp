@@ -1,4 +1,4 @@
 #include "nc_layer.hpp"
 
-TRIBOSIM_PLUGIN(tribosim::hardness_profiles::NcLayerHardness, "hardness_profile", "hardness_profile.nc_layer", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::hardness_profiles::NcLayerHardness, "nc_layer", "1.0.0",
                 "nano-crystalline layer hardness vs depth (thesis Fig. 4-4 curves) over a bulk")

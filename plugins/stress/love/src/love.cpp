@@ -1,4 +1,4 @@
 #include "love.hpp"
 
-TRIBOSIM_PLUGIN(tribosim::stress_love::LoveStress, "stress", "stress.love", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::stress_love::LoveStress, "love", "1.0.0",
                 "Subsurface stress from pressure and shear traction (Love / Cerruti patch coefficients, DC-FFT)")

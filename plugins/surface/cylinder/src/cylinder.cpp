@@ -35,5 +35,5 @@ public:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(CylinderSurface, "surface", "surface.cylinder", "1.0.0",
+TRIBOSIM_PLUGIN(CylinderSurface, "cylinder", "1.0.0",
                 "cylinder with its axis along y (line contact), parabolic or exact")

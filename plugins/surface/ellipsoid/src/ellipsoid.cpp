@@ -29,5 +29,5 @@ public:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(EllipsoidSurface, "surface", "surface.ellipsoid", "1.0.0",
+TRIBOSIM_PLUGIN(EllipsoidSurface, "ellipsoid", "1.0.0",
                 "elliptic paraboloid with radii Rx, Ry (barrel / crowned roller)")

@@ -29,4 +29,4 @@ public:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(FlatSurface, "surface", "surface.flat", "1.0.0", "flat surface with optional tilt and offset")
+TRIBOSIM_PLUGIN(FlatSurface, "flat", "1.0.0", "flat surface with optional tilt and offset")

@@ -83,5 +83,5 @@ public:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(GaussianSurface, "surface", "surface.gaussian", "1.0.0",
+TRIBOSIM_PLUGIN(GaussianSurface, "gaussian", "1.0.0",
                 "Gaussian random rough surface (Gaussian/exponential ACF or self-affine spectrum), seeded")

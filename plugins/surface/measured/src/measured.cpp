@@ -158,5 +158,5 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(MeasuredSurface, "surface", "surface.measured", "1.0.0",
+TRIBOSIM_PLUGIN(MeasuredSurface, "measured", "1.0.0",
                 "measured topography (matrix, x-y-z, .npy): levelling, cropping, moving-average resampling")

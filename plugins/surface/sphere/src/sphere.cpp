@@ -34,4 +34,4 @@ public:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(SphereSurface, "surface", "surface.sphere", "1.0.0", "sphere (point contact), parabolic or exact")
+TRIBOSIM_PLUGIN(SphereSurface, "sphere", "1.0.0", "sphere (point contact), parabolic or exact")

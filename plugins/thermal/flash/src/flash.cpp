@@ -214,6 +214,6 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(Flash, "thermal", "thermal.flash", "1.0.0",
+TRIBOSIM_PLUGIN(Flash, "flash", "1.0.0",
                 "flash temperature of two sliding bodies (moving square sources, Paper A) with global or local heat "
                 "partition")

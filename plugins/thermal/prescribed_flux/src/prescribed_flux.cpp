@@ -91,5 +91,5 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(PrescribedFlux, "thermal", "thermal.prescribed_flux", "1.0.0",
+TRIBOSIM_PLUGIN(PrescribedFlux, "prescribed_flux", "1.0.0",
                 "prescribed heat flux: uniform rectangle, uniform circle or Hertz-distributed circle")

@@ -91,5 +91,5 @@ void ArchardWear::run(NodeContext& context) {
 
 }  // namespace tribosim::wear
 
-TRIBOSIM_PLUGIN(tribosim::wear::ArchardWear, "wear", "wear.archard", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::wear::ArchardWear, "archard", "1.0.0",
                 "local Archard wear dh = k p dS, given to one body or split between the two")

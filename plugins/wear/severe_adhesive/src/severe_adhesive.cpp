@@ -137,5 +137,5 @@ void SevereAdhesiveWear::run(NodeContext& context) {
 
 }  // namespace tribosim::wear
 
-TRIBOSIM_PLUGIN(tribosim::wear::SevereAdhesiveWear, "wear", "wear.severe_adhesive", "1.0.0",
+TRIBOSIM_PLUGIN(tribosim::wear::SevereAdhesiveWear, "severe_adhesive", "1.0.0",
                 "removes the surface-connected volume above yield where the boundary layer failed (Paper D)")

@@ -27,5 +27,5 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(MaxPressure, "criterion", "criterion.max_pressure", "1.0.0",
+TRIBOSIM_PLUGIN(MaxPressure, "max_pressure", "1.0.0",
                 "fails when the maximum contact pressure exceeds a limit")
