@@ -9,6 +9,10 @@ namespace tribosim::bench {
 Options::Options(const std::vector<std::string>& args) {
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& arg = args[i];
+        if (arg == "-h" || arg == "--help") {  // answered by the dispatcher, never run
+            values_["help"] = "";
+            continue;
+        }
         if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + arg + "'");
         std::string name = arg.substr(2);
         auto eq = name.find('=');

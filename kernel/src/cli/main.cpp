@@ -1,4 +1,4 @@
-// The tribosim command line: run, validate, plugins, graph, bench, new-plugin.
+// The tribosim command line: run, validate, plugins, graph, bench, new-plugin; each answers --help.
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -8,6 +8,7 @@
 #include "../job.hpp"
 #include "../model.hpp"
 #include "../output.hpp"
+#include "../plugin_docs.hpp"
 #include "../plugin_registry.hpp"
 #include "../scaffold.hpp"
 #include "../version.hpp"
@@ -21,23 +22,103 @@ namespace {
 const char* kUsage = R"(tribosim — mild wear of rough, boundary-lubricated contacts
 
 usage:
-  tribosim run WORKFLOW.json [--out DIR] [--force] [--set PATH=VALUE ...] [--threads N]
+  tribosim run WORKFLOW.json [--out DIR] [--force] [--set PATH=JSON ...] [--threads N]
                              [--log-level debug|info|warn|error] [--quiet]
-  tribosim validate WORKFLOW.json [--set PATH=VALUE ...]
-  tribosim plugins [--json]
-  tribosim graph WORKFLOW.json [--set PATH=VALUE ...]        (Graphviz dot on stdout)
+  tribosim validate WORKFLOW.json [--set PATH=JSON ...]
+  tribosim plugins [--json] [NAME]                           (NAME: one plugin's schema)
+  tribosim plugins --markdown NAME                           (its README parameter table)
+  tribosim graph WORKFLOW.json [--set PATH=JSON ...]         (Graphviz dot on stdout)
   tribosim bench NAME [options] [--json]                     (NAME: list with 'tribosim bench')
   tribosim new-plugin KIND NAME [--dir DIR]                  (scaffold an out-of-tree plugin)
   tribosim --version
+  tribosim COMMAND --help                                    (usage of one command)
+
+--set PATH=JSON   overrides one value of the workflow before it is read: PATH is a dot path
+                  into the workflow JSON (nodes.contact.params.tolerance, an array element by
+                  its index: scene.grid.points.0), JSON is parsed as JSON, else taken as a
+                  string (--set nodes.wear.params.body=pin). Every object above the last key
+                  must exist; parameters.NAME must be a parameter of the workflow; null
+                  removes a sweep or variants. Repeat --set for several values.
+
+plugins are searched in every directory of TRIBOSIM_PLUGIN_PATH, separated by ':' (as PATH),
+then in <directory of tribosim>/../lib/tribosim/plugins.
 
 exit codes: 0 ok, 1 other failure, 2 bad input, 3 a solver did not converge
 )";
+
+const char* kSetHelp = R"(
+  --set PATH=JSON  override one value of the workflow (a dot path, array elements by index;
+                   the value parsed as JSON, else a string); repeatable. See 'tribosim --help'.
+)";
+
+// The usage of one command, printed by `tribosim COMMAND --help`.
+std::string command_usage(const std::string& command) {
+    if (command == "run")
+        return std::string(R"(usage: tribosim run WORKFLOW.json [options]
+
+Runs a workflow and writes its run folder (summary.json, series.csv, fields/, figures/, log.txt).
+
+  --out DIR        run folder (default: runs/<workflow name>-<timestamp>)
+  --force          replace an existing run folder
+  --threads N      1 .. 256: a single run gives them to the FFTs, a sweep or variants run
+                   points side by side
+  --log-level L    debug, info, warn or error on the console (log.txt has everything)
+  --quiet          only warnings and errors on the console)") +
+               kSetHelp + "\nexit codes: 0 ok, 1 other failure, 2 bad input, 3 a solver did not converge\n";
+    if (command == "validate")
+        return std::string(R"(usage: tribosim validate WORKFLOW.json [--set PATH=JSON ...]
+
+Checks the workflow, its plugins and their parameters without running anything.
+Exit code 0 when valid, 2 with one message per problem (file and JSON path) otherwise.)") +
+               kSetHelp;
+    if (command == "graph")
+        return std::string(R"(usage: tribosim graph WORKFLOW.json [--set PATH=JSON ...]
+
+Prints the workflow graph in Graphviz dot (nodes not needed by an output dashed, services as
+ellipses, coupled groups as clusters): tribosim graph WORKFLOW.json | dot -Tpng > graph.png)") +
+               kSetHelp;
+    if (command == "plugins")
+        return R"(usage: tribosim plugins [--json] [NAME]
+       tribosim plugins --markdown NAME
+
+Lists the installed plugins by kind, with versions and summaries.
+  NAME        one plugin: its parameters (type, unit, default, range, description) and what
+              it reads and writes, as text
+  --json      the same as JSON: name, kind, version, summary, file, parameters, io
+  --markdown  the parameter table of NAME in Markdown, as in the plugin's README.md
+
+io is what the plugin reads, writes and adds when that does not depend on its parameters
+(found by configuring it with its defaults on two small scenes and with each other choice and
+switch), "depends on parameters" otherwise, "service" for a plugin other nodes query.
+Plugins are searched in TRIBOSIM_PLUGIN_PATH (directories separated by ':'), then in
+<directory of tribosim>/../lib/tribosim/plugins.
+)";
+    if (command == "bench")
+        return R"(usage: tribosim bench NAME [--OPTION VALUE ...] [--json]
+       tribosim bench              (lists the benchmarks)
+       tribosim bench NAME --help  (the benchmark's summary)
+
+Runs a benchmark program; it prints one JSON object on stdout. Options are --name value or
+--name=value pairs and flags; each benchmark's options are described in docs/performance.md.
+)";
+    if (command == "new-plugin")
+        return R"(usage: tribosim new-plugin KIND NAME [--dir DIR]
+
+Scaffolds an out-of-tree plugin KIND.NAME in DIR (default: ./NAME): its CMakeLists.txt,
+src/ with the source and its parameter schema, tests/ and a README to fill in. KIND is one of the plugin kinds
+(surface, contact, stress, thermal, friction, wear, criterion, hardness_profile, growth,
+layer_material).
+)";
+    return "";
+}
 
 struct Arguments {
     std::string command;
     std::vector<std::string> positional;
     JobOptions job;
     bool json_output = false;
+    bool markdown = false;
+    bool help = false;
     std::string dir;
     std::vector<std::string> rest;  // for bench
 };
@@ -50,6 +131,13 @@ Arguments parse(int argc, char** argv) {
         for (int i = 2; i < argc; ++i) args.rest.emplace_back(argv[i]);
         return args;
     }
+    for (int i = 2; i < argc; ++i)
+        if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") args.help = true;
+    if (command_usage(args.command).empty())
+        throw InputError(args.command, std::string("unknown command") +
+                                           suggestion(args.command, {"run", "validate", "plugins", "graph", "bench",
+                                                                     "new-plugin"}));
+    if (args.help) return args;
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
         auto value = [&]() -> std::string {
@@ -74,6 +162,7 @@ Arguments parse(int argc, char** argv) {
                 throw InputError("--log-level", "must be debug, info, warn or error");
         } else if (arg == "--quiet") args.job.quiet = true;
         else if (arg == "--json") args.json_output = true;
+        else if (arg == "--markdown") args.markdown = true;
         else if (arg == "--dir") args.dir = value();
         else if (arg.rfind("--", 0) == 0) throw InputError(arg, "unknown option");
         else args.positional.push_back(arg);
@@ -81,40 +170,12 @@ Arguments parse(int argc, char** argv) {
     return args;
 }
 
-json schema_json(const ParameterSchema& schema) {
-    json list = json::array();
-    for (const auto& spec : schema.specs()) {
-        json entry = {{"name", spec.name}, {"type", to_string(spec.type)}, {"description", spec.description}};
-        if (!spec.unit.empty()) entry["unit"] = spec.unit;
-        std::visit(
-            [&](const auto& value) {
-                using T = std::decay_t<decltype(value)>;
-                if constexpr (std::is_same_v<T, std::monostate>) entry["required"] = true;
-                else entry["default"] = value;
-            },
-            spec.default_value);
-        if (std::isfinite(spec.minimum)) entry["minimum"] = spec.minimum;
-        if (std::isfinite(spec.maximum)) entry["maximum"] = spec.maximum;
-        if (spec.exclusive_minimum) entry["exclusive_minimum"] = true;
-        if (!spec.choices.empty()) entry["choices"] = spec.choices;
-        if (!spec.node_kind.empty()) entry["node_kind"] = spec.node_kind;
-        list.push_back(entry);
-    }
-    return list;
-}
-
 int list_plugins(PluginRegistry& registry, bool as_json) {
     std::vector<std::string> problems;
     auto plugins = registry.load_all(problems);
     if (as_json) {
         json out = {{"abi", kAbiVersion}, {"plugins", json::array()}, {"problems", problems}};
-        for (const auto& plugin : plugins)
-            out["plugins"].push_back({{"name", plugin->info->name},
-                                      {"kind", plugin->info->kind},
-                                      {"version", plugin->info->version},
-                                      {"summary", plugin->info->summary},
-                                      {"file", plugin->file.string()},
-                                      {"parameters", schema_json(plugin->info->schema())}});
+        for (const auto& plugin : plugins) out["plugins"].push_back(plugin_json(*plugin));
         std::cout << out.dump(2) << std::endl;
     } else {
         for (const auto& kind : plugin_kinds()) {
@@ -135,11 +196,24 @@ int list_plugins(PluginRegistry& registry, bool as_json) {
     return problems.empty() ? kExitOk : kExitBadInput;
 }
 
+// `tribosim plugins [--json | --markdown] NAME`: one plugin.
+int describe_plugin(PluginRegistry& registry, const std::string& name, bool as_json, bool as_markdown) {
+    auto plugin = registry.load(name);
+    if (as_markdown) std::cout << schema_markdown(plugin->info->schema());
+    else if (as_json) std::cout << plugin_json(*plugin).dump(2) << std::endl;
+    else std::cout << plugin_text(*plugin);
+    return kExitOk;
+}
+
 int run_bench(const std::vector<std::string>& rest) {
     auto& registry = bench::registry();
     if (rest.empty()) {
         std::cout << "benchmarks:\n";
         for (const auto& [name, entry] : registry) std::cout << "  " << name << " — " << entry.summary << "\n";
+        return kExitOk;
+    }
+    if (rest[0] == "--help" || rest[0] == "-h") {
+        std::cout << command_usage("bench");
         return kExitOk;
     }
     auto it = registry.find(rest[0]);
@@ -149,6 +223,12 @@ int run_bench(const std::vector<std::string>& rest) {
         throw InputError("bench", "unknown benchmark '" + rest[0] + "'" + suggestion(rest[0], names));
     }
     bench::Options options(std::vector<std::string>(rest.begin() + 1, rest.end()));
+    if (options.flag("help")) {
+        std::cout << "usage: tribosim bench " << it->first << " [--OPTION VALUE ...] [--json]\n\n"
+                  << it->first << ": " << it->second.summary
+                  << "\nIts options are described in docs/performance.md.\n";
+        return kExitOk;
+    }
     return it->second.function(options);
 }
 
@@ -158,7 +238,9 @@ int main(int argc, char** argv) {
     try {
         if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
                           std::string(argv[1]) == "help")) {
-            std::cout << kUsage;
+            // `tribosim help COMMAND` is `tribosim COMMAND --help`
+            std::string usage = argc >= 3 ? command_usage(argv[2]) : "";
+            std::cout << (usage.empty() ? kUsage : usage);
             return kExitOk;
         }
         if (argc >= 2 && std::string(argv[1]) == "--version") {
@@ -166,13 +248,23 @@ int main(int argc, char** argv) {
             return kExitOk;
         }
         Arguments args = parse(argc, argv);
+        if (args.help) {
+            std::cout << command_usage(args.command);
+            return kExitOk;
+        }
         if (args.command == "bench") return run_bench(args.rest);
         if (args.command == "new-plugin") {
             if (args.positional.size() != 2) throw InputError("new-plugin", "expected KIND NAME");
             return scaffold_plugin(args.positional[0], args.positional[1], args.dir);
         }
         PluginRegistry registry;
-        if (args.command == "plugins") return list_plugins(registry, args.json_output);
+        if (args.command == "plugins") {
+            if (args.positional.size() > 1) throw InputError("plugins", "expected at most one plugin NAME");
+            if (args.positional.empty() && args.markdown)
+                throw InputError("--markdown", "needs a plugin NAME, e.g. tribosim plugins --markdown wear.archard");
+            if (args.positional.empty()) return list_plugins(registry, args.json_output);
+            return describe_plugin(registry, args.positional[0], args.json_output, args.markdown);
+        }
         if (args.command == "run" || args.command == "validate" || args.command == "graph") {
             if (args.positional.size() != 1) throw InputError(args.command, "expected one WORKFLOW.json");
             args.job.workflow = args.positional[0];

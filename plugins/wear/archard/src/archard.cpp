@@ -6,7 +6,7 @@ namespace tribosim::wear {
 
 ParameterSchema ArchardWear::schema() {
     return ParameterSchema()
-        .number("coefficient", "m^2/N", "specific wear rate k, m^3 per N of load and m of sliding")
+        .number("coefficient", "m^2/N", "specific wear rate k, m^3 per N of load and m of sliding", std::nullopt, {0.0})
         .body("body", "body that receives the fraction `split` of the wear")
         .number("split", "1", "fraction of the worn volume given to `body`; the rest goes to the other body", 1.0,
                 {0.0, 1.0})
