@@ -42,3 +42,18 @@ add_dependencies(integration_tests tribosim contact_polonsky_keer thermal_flash 
                  criterion_area_above_temperature criterion_max_temperature criterion_friction_above)
 add_test(NAME integration COMMAND integration_tests)
 set_tests_properties(integration PROPERTIES LABELS "integration")
+
+# Every plugin README's parameter table against `tribosim plugins --markdown`; needs every plugin.
+file(GLOB readme_plugin_lists CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/*/CMakeLists.txt)
+set(readme_plugin_targets)
+foreach(plugin_list IN LISTS readme_plugin_lists)
+  get_filename_component(plugin_dir ${plugin_list} DIRECTORY)
+  get_filename_component(plugin_name ${plugin_dir} NAME)
+  get_filename_component(kind_dir ${plugin_dir} DIRECTORY)
+  get_filename_component(plugin_kind ${kind_dir} NAME)
+  list(APPEND readme_plugin_targets ${plugin_kind}_${plugin_name})
+endforeach()
+add_executable(plugin_readme_tests kernel/test_plugin_readmes.cpp)
+target_link_libraries(plugin_readme_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
+add_dependencies(plugin_readme_tests tribosim ${readme_plugin_targets})
+add_test(NAME plugin_readmes COMMAND plugin_readme_tests)

@@ -1,9 +1,11 @@
 // Requirements: bad input gives one clear message naming the file and key with exit code 2;
 // runtime failures exit 1 without results; non-convergence exits 3 and says so; run folders
 // are complete or absent and never overwritten without --force; summary.json, series.csv and
-// fields/*.npy are written as docs/workflows.md says; only needed nodes run. (docs/workflows.md)
+// fields/*.npy are written as docs/workflows.md says; only needed nodes run; every command
+// answers --help; `tribosim plugins` describes a plugin's schema and io. (docs/workflows.md)
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
@@ -300,4 +302,100 @@ TEST_CASE("the CLI rejects unknown commands and options with usage") {
     CHECK(run_tribosim("run " + workflow("base.json") + " --thread 2", kPlugins).exit_code == 2);
     CHECK(run_tribosim("validate /nonexistent.json").exit_code == 2);
     CHECK_THAT(run_tribosim("validate /nonexistent.json").output, Catch::Contains("/nonexistent.json"));
+}
+
+TEST_CASE("every subcommand answers --help and -h with its usage, and does nothing else") {
+    const std::string dir = fresh_directory("help");
+    for (const std::string command : {"run", "validate", "plugins", "graph", "bench", "new-plugin"}) {
+        for (const std::string flag : {"--help", "-h"}) {
+            SECTION(command + " " + flag) {
+                CliResult result = run_tribosim(command + " " + flag, kPlugins);
+                INFO(result.output);
+                CHECK(result.exit_code == 0);
+                CHECK_THAT(result.output, Catch::StartsWith("usage: tribosim " + command));
+                CHECK(result.output.find("error:") == std::string::npos);
+            }
+        }
+    }
+    SECTION("help after other arguments, and 'tribosim help COMMAND'") {
+        CliResult run = run_tribosim("run " + workflow("base.json") + " --out " + shell_quote(dir + "/run") + " --help",
+                                     kPlugins);
+        CHECK(run.exit_code == 0);
+        CHECK_THAT(run.output, Catch::Contains("--set PATH=JSON"));
+        CHECK_FALSE(fs::exists(dir + "/run"));
+        CHECK_THAT(run_tribosim("help validate").output, Catch::StartsWith("usage: tribosim validate"));
+        CliResult scaffold = run_tribosim("new-plugin wear my_law --dir " + shell_quote(dir + "/law") + " --help");
+        CHECK(scaffold.exit_code == 0);
+        CHECK_FALSE(fs::exists(dir + "/law"));
+    }
+    SECTION("a benchmark's --help describes it instead of running it") {
+        for (const std::string flag : {"--help", "-h"}) {
+            CliResult result = run_tribosim("bench contact --size 512 " + flag);
+            INFO(result.output);
+            CHECK(result.exit_code == 0);
+            CHECK_THAT(result.output, Catch::StartsWith("usage: tribosim bench contact"));
+            CHECK_THAT(result.output, Catch::Contains("Polonsky-Keer"));
+            CHECK(result.output.find('{') == std::string::npos);  // no benchmark JSON
+        }
+    }
+}
+
+TEST_CASE("tribosim --help documents --set PATH=JSON and the plugin-path separator") {
+    CliResult result = run_tribosim("--help");
+    CHECK(result.exit_code == 0);
+    CHECK_THAT(result.output, Catch::Contains("--set PATH=JSON"));
+    CHECK_THAT(result.output, Catch::Contains("dot path"));
+    CHECK_THAT(result.output, Catch::Contains("TRIBOSIM_PLUGIN_PATH, separated by ':'"));
+    CHECK_THAT(result.output, Catch::Contains("COMMAND --help"));
+}
+
+TEST_CASE("tribosim plugins NAME prints one plugin's schema as text") {
+    CliResult result = run_tribosim("plugins wear.test_uniform", kPlugins);
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    CHECK_THAT(result.output, Catch::StartsWith("wear.test_uniform 1.0.0 (wear)"));
+    CHECK_THAT(result.output, Catch::Contains("uniform cumulative wear (test)"));
+    CHECK_THAT(result.output, Catch::Contains("rate (number, m/(N m)), default 1e-09"));
+    CHECK_THAT(result.output, Catch::Contains("depth per load and sliding distance"));
+    CHECK_THAT(result.output, Catch::Contains("reads: pressure"));
+
+    CliResult unknown = run_tribosim("plugins wear.test_unifrm", kPlugins);
+    CHECK(unknown.exit_code == 2);
+    CHECK_THAT(unknown.output, Catch::Contains("did you mean 'wear.test_uniform'"));
+}
+
+TEST_CASE("tribosim plugins --markdown NAME prints the parameter table of the schema") {
+    CliResult result = run_tribosim("plugins --markdown surface.test_constant", kPlugins);
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    CHECK(result.output ==
+          "| name | type | unit | default | range | description |\n"
+          "|---|---|---|---|---|---|\n"
+          "| `body` | body |  | required | a scene body | body that gets the height |\n"
+          "| `height` | number | m | `0` | [-1, 1] | height added everywhere |\n");
+    CliResult choices = run_tribosim("plugins --markdown contact.test_linear", kPlugins);
+    CHECK_THAT(choices.output,
+               Catch::Contains("| `fail` | string |  | `\"never\"` | `never`, `configure`, `run`, `converge` |"));
+    CHECK_THAT(choices.output, Catch::Contains("| `fail_at_increment` | integer | 1 | `0` | [0, 1000000000] |"));
+    CliResult missing = run_tribosim("plugins --markdown", kPlugins);
+    CHECK(missing.exit_code == 2);
+    CHECK_THAT(missing.output, Catch::Contains("needs a plugin NAME"));
+}
+
+TEST_CASE("tribosim plugins --json shows what a plugin reads and writes where parameters do not change it") {
+    CliResult result = run_tribosim("plugins --json", kPlugins);
+    REQUIRE(result.exit_code == 0);
+    const json listing = json::parse(result.output);
+    std::map<std::string, json> io;
+    for (const auto& plugin : listing["plugins"]) io[plugin["name"].get<std::string>()] = plugin["io"];
+    // body names of the scene appear as <body1>, <body2>; the 'configure' failure mode is not counted
+    CHECK(io["contact.test_linear"] == json::parse(R"({"reads": ["height.<body1>", "height.<body2>"],
+        "optional_reads": [], "lagged_reads": ["wear_depth.<body2>"], "writes": ["pressure"], "adds": []})"));
+    CHECK(io["criterion.test_threshold"]["reads"] == json::array({"pressure"}));
+    // a required body parameter names the height it adds
+    CHECK(io["surface.test_constant"] == "depends on parameters");
+    // one plugin alone, as JSON
+    CliResult one = run_tribosim("plugins --json contact.test_linear", kPlugins);
+    REQUIRE(one.exit_code == 0);
+    CHECK(json::parse(one.output)["io"] == io["contact.test_linear"]);
 }
