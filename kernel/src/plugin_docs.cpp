@@ -297,7 +297,7 @@ std::string plugin_text(const LoadedPlugin& plugin) {
         out << ")";
         out << (spec.required() ? ", required" : ", default " + plain(default_text(spec)));
         std::string range = plain(range_text(spec));
-        if (!range.empty()) out << ", " << range;
+        if (!range.empty()) out << (spec.choices.empty() ? ", " : ", one of ") << range;
         out << "\n      " << spec.description << "\n";
     }
     PluginIo io = describe_io(plugin);
