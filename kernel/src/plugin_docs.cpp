@@ -2,13 +2,13 @@
 
 #include <charconv>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
-
-#include "tribosim/kinds.hpp"
 
 namespace tribosim::kernel {
 

@@ -279,9 +279,7 @@ int main(int argc, char** argv) {
                 return kExitBadInput;
             }
         }
-        throw InputError(args.command, std::string("unknown command") +
-                                           suggestion(args.command, {"run", "validate", "plugins", "graph", "bench",
-                                                                     "new-plugin"}));
+        throw std::logic_error("no handler for the command '" + args.command + "'");  // parse() knows them all
     } catch (const InputError& error) {
         std::cerr << "error: " << error.what() << "\n\n" << kUsage;
         return kExitBadInput;
