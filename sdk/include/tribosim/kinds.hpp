@@ -86,9 +86,15 @@ public:
 };
 
 // layer_material: properties of the chemical layer at pressure and temperature.
+// The yield stress of the layer at a hydrostatic pressure p_h = -tr(sigma)/3 (compression
+// positive) is yield_stress + hydrostatic_yield_slope * p_h: a pressure-dependent yield in the
+// contact pressure is evaluated by the material (slope 0), one in p_h by the consumer at the
+// layer's stress state (numerics/layer_plasticity.hpp).
 struct LayerProperties {
-    double youngs_modulus = 0.0;  // Pa
-    double yield_stress = 0.0;    // Pa
+    double youngs_modulus = 0.0;           // Pa
+    double yield_stress = 0.0;             // Pa
+    double poisson_ratio = 0.0;            // -
+    double hydrostatic_yield_slope = 0.0;  // - (d yield_stress / d p_h)
 };
 class LayerMaterial : public ServicePlugin {
 public:
