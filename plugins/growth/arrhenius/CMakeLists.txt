@@ -1,0 +1,1 @@
+tribosim_plugin(growth.arrhenius SOURCES src/arrhenius.cpp TESTS tests/test_arrhenius.cpp)

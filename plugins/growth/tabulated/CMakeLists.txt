@@ -1,0 +1,1 @@
+tribosim_plugin(growth.tabulated SOURCES src/tabulated.cpp TESTS tests/test_tabulated.cpp)
