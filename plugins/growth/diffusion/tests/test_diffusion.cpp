@@ -40,7 +40,12 @@ TEST_CASE("growth.diffusion: every material parameter is required, bad input nam
     for (const auto& [key, value] : base) {
         auto missing = base;
         missing.erase(key);
-        CHECK_THROWS_AS(growth(missing), InputError);
+        try {
+            growth(missing);
+            FAIL("no error for a missing " + key);
+        } catch (const InputError& error) {
+            CHECK(error.where() == key);
+        }
     }
     const auto g = growth(base);
     try {

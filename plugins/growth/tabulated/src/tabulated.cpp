@@ -31,6 +31,9 @@ public:
         if (rate_constants_.size() != temperatures_.size())
             throw tribosim::ParameterError("rate_constants", "needs one entry per temperature (" +
                                                                  std::to_string(temperatures_.size()) + ")");
+        for (std::size_t i = 0; i < rate_constants_.size(); ++i)
+            if (!(rate_constants_[i] >= 0.0) || !std::isfinite(rate_constants_[i]))
+                throw tribosim::ParameterError("rate_constants", "must be non-negative (entry " + std::to_string(i) + ")");
         for (std::size_t i = 1; i < temperatures_.size(); ++i)
             if (!(temperatures_[i] > temperatures_[i - 1]))
                 throw tribosim::ParameterError("temperatures", "must be strictly increasing (entry " + std::to_string(i) + ")");

@@ -73,5 +73,5 @@ TEST_CASE("growth.tabulated: a bad table names its key") {
     CHECK(where_of([] { growth({{"temperatures", std::vector<double>{300.0, 400.0}}}); }) == "rate_constants");
     CHECK(where_of([] { growth({{"temperatures", std::vector<double>{300.0}},
                                 {"rate_constants", std::vector<double>{1e-9}}}); }) == "temperatures");
-    CHECK(where_of([] { growth({{"rate_constants", std::vector<double>{1e-9, -2e-9, 3e-9, 4e-9}}}); }) != "no error");
+    CHECK(where_of([] { growth({{"rate_constants", std::vector<double>{1e-9, -2e-9, 3e-9, 4e-9}}}); }) == "rate_constants");
 }
