@@ -9,6 +9,8 @@
 //   thesis (superposition, default): eps^b_zz := 0 (thesis l.455), the pre-stress
 //       sigma^pre = 2 G_l eps^b + lambda_l tr(eps^b) I (eq. 3-13; Paper F eq. 12 prints G_l for
 //       2 G_l), then sigma_zz = sigma^pre_zz - p, sigma_xz = tau_x, sigma_yz = tau_y (3-14, 3-15);
+//       the bulk's own surface shear (which equals the traction by its boundary condition) is
+//       replaced by the traction, not added to it;
 //   thin_film (equilibrium of a thin film): the in-plane strains eps^b_xx, eps^b_yy, eps^b_xy are
 //       imposed, sigma_zz = -p, sigma_xz = tau_x, sigma_yz = tau_y, and eps_zz follows:
 //       eps_zz = -(p + lambda_l (eps_xx + eps_yy)) / (lambda_l + 2 G_l).
@@ -18,6 +20,9 @@
 // d_lambda = (q - sigma_y) / (3 G_l), d_eps^p = 3/2 d_lambda s / q. The removal of the layer is
 // eps^layer_pl,zz = d_eps^p_zz (< 0: thinning); the indentation is max(0, -eps_pl_zz) h_balance.
 // The state has no memory: each contact instance starts from a chemically balanced layer.
+// In the thin_film form the return is the same strain-driven radial return, so after yielding
+// sigma_zz departs from -p by the plastic correction (a return at fixed surface tractions is not
+// implemented); the onset of yield is exact in both forms.
 #include <array>
 #include <string>
 
