@@ -57,6 +57,10 @@ foreach(plugin_list IN LISTS plugin_lists)
   get_filename_component(plugin_dir ${plugin_list} DIRECTORY)
   add_subdirectory(${plugin_dir})
 endforeach()
+# One target that builds every in-tree plugin (what the integration tests need), collected by
+# tribosim_plugin() rather than listed here.
+get_property(tribosim_plugin_targets GLOBAL PROPERTY TRIBOSIM_PLUGIN_TARGETS)
+add_custom_target(tribosim_plugins DEPENDS ${tribosim_plugin_targets})
 
 if(TRIBOSIM_BUILD_TESTS)
   add_subdirectory(tests)

@@ -3,7 +3,7 @@ add_library(tribosim_kernel STATIC
   checker.cpp figures.cpp job.cpp json_util.cpp model.cpp output.cpp plugin_registry.cpp runner.cpp scaffold.cpp
   workflow.cpp bench/bench.cpp)
 target_include_directories(tribosim_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tribosim_kernel PUBLIC tribosim::sdk nlohmann_json::nlohmann_json spdlog::spdlog
+target_link_libraries(tribosim_kernel PUBLIC tribosim::sdk tribosim::numerics nlohmann_json::nlohmann_json spdlog::spdlog
                       Boost::filesystem ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_options(tribosim_kernel PRIVATE -Wall -Wextra)
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "checker.hpp"
 #include "tribosim/errors.hpp"
@@ -188,8 +189,9 @@ std::unique_ptr<Model> build_model(Workflow workflow, PluginRegistry& registry,
         try {
             instance->object = plugin->info->create();
         } catch (const std::exception& error) {
-            diagnostics.error(path, spec.plugin + " could not be created: " + error.what());
-            continue;
+            // a plugin that cannot even be constructed is a fault of the plugin, not of the input
+            throw std::runtime_error(path + ": plugin " + spec.plugin + " (" + plugin->file.string() +
+                                     ") could not be created: " + error.what());
         }
         if (!instance->object || !implements_kind(*instance->object, node.kind)) {
             diagnostics.error(path, "plugin " + plugin->file.string() + " does not implement the '" + node.kind +

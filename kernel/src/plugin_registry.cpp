@@ -84,25 +84,32 @@ std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
         throw InputError("", "cannot open plugin library " + file.string() + ": " + error.what());
     }
     if (!plugin->library.has("tribosim_plugin_info"))
-        throw InputError("", file.string() + " is not a tribosim plugin (no entry point 'tribosim_plugin_info')");
+        throw InputError("", file.string() + " is not a tribosim plugin: it has no entry point 'tribosim_plugin_info'"
+                                             " (a plugin declares one with TRIBOSIM_PLUGIN)");
     using InfoFunction = const PluginInfo*();
     auto& entry = plugin->library.get_alias<InfoFunction>("tribosim_plugin_info");
     const PluginInfo* info = entry();
+    if (!info) throw InputError("", "plugin " + file.string() + ": its entry point 'tribosim_plugin_info' returned no PluginInfo");
     // The ABI version is the first member: read it before trusting the rest of the layout.
-    int abi = info ? *reinterpret_cast<const int*>(info) : -1;
+    int abi = *reinterpret_cast<const int*>(info);
     if (abi != kAbiVersion)
         throw InputError("", "plugin " + file.string() + " was built for tribosim ABI version " + std::to_string(abi) +
                                  ", this tribosim has ABI version " + std::to_string(kAbiVersion) +
                                  "; rebuild the plugin against this SDK");
     if (info->info_size != sizeof(PluginInfo))
         throw InputError("", "plugin " + file.string() + " has a PluginInfo of " + std::to_string(info->info_size) +
-                                 " bytes, expected " + std::to_string(sizeof(PluginInfo)) + "; rebuild it");
+                                 " bytes, this tribosim expects " + std::to_string(sizeof(PluginInfo)) +
+                                 " (same ABI version, other headers); rebuild the plugin against this SDK");
     if (name != info->name)
         throw InputError("", "plugin file " + file.string() + " declares the name '" + info->name +
                                  "'; the file must be named after the plugin (" + info->name + ".so)");
     const auto& kinds = plugin_kinds();
-    if (std::find(kinds.begin(), kinds.end(), info->kind) == kinds.end())
-        throw InputError("", "plugin " + file.string() + " declares the unknown kind '" + info->kind + "'");
+    if (std::find(kinds.begin(), kinds.end(), info->kind) == kinds.end()) {
+        std::string known;
+        for (const auto& kind : kinds) known += (known.empty() ? "" : ", ") + kind;
+        throw InputError("", "plugin " + file.string() + " declares the unknown kind '" + info->kind +
+                                 "'; the kinds are " + known);
+    }
     if (std::string(info->name).rfind(std::string(info->kind) + ".", 0) != 0)
         throw InputError("", "plugin " + file.string() + ": name '" + info->name + "' must start with its kind '" +
                                  info->kind + ".'");

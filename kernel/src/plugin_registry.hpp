@@ -36,8 +36,12 @@ public:
     // Every plugin name found (file stems), sorted. Throws InputError for a name present in two
     // directories (naming both files).
     std::vector<std::string> names() const;
-    // Opens (once) and checks the plugin of that name. Throws InputError: unknown name (with the
-    // closest names), ABI mismatch (file and both versions), entry point missing, name mismatch.
+    // Opens (once) and checks the plugin of that name, in this order, and throws InputError
+    // naming the file at the first check that fails: unknown name (with the closest names), name
+    // in two directories, not a loadable library, no entry point, entry point without a
+    // PluginInfo, ABI mismatch (both versions), PluginInfo of another size, declared name not
+    // the file name, unknown kind, name not starting with its kind. Nothing of the plugin is
+    // called before the ABI check. (Tested one by one with tests/plugins/broken/.)
     std::shared_ptr<LoadedPlugin> load(const std::string& name);
     // Loads every plugin found; errors of single plugins are collected in `problems`.
     std::vector<std::shared_ptr<LoadedPlugin>> load_all(std::vector<std::string>& problems);

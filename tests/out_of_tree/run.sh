@@ -16,6 +16,10 @@ env -u TRIBOSIM_PLUGIN_PATH "$prefix/bin/tribosim" plugins | grep -q "contact.po
 cmake -S "$source_dir/tests/out_of_tree/plugin" -B "$work/plugin_build" -G Ninja \
       -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
 cmake --build "$work/plugin_build" > "$work/build.log"
+# it uses no numerics, so it does not list tribosim::numerics and does not link them
+if readelf -d "$work/plugin_build/criterion.max_pressure.so" | grep -q tribosim_numerics; then
+  echo "criterion.max_pressure links libtribosim_numerics without listing it"; exit 1
+fi
 export TRIBOSIM_PLUGIN_PATH=$work/plugin_build
 "$prefix/bin/tribosim" plugins | grep -q "criterion.max_pressure"
 "$prefix/bin/tribosim" run "$source_dir/tests/out_of_tree/max_pressure.json" --quiet --out "$work/run"

@@ -11,10 +11,9 @@ tribosim_add_plugin(wear.test_uniform SOURCES test_wear.cpp OUTPUT_DIRECTORY ${t
 target_compile_definitions(wear_test_uniform PRIVATE TEST_WEAR_KIND=1)
 tribosim_add_plugin(criterion.test_threshold SOURCES test_wear.cpp OUTPUT_DIRECTORY ${test_plugin_dir})
 target_compile_definitions(criterion_test_threshold PRIVATE TEST_WEAR_KIND=2)
-# Broken on purpose, kept in a folder of their own so that listing the good ones stays clean.
-set(broken_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins_broken)
-set(TRIBOSIM_BROKEN_PLUGIN_DIR ${broken_plugin_dir} PARENT_SCOPE)
-tribosim_add_plugin(contact.test_abi_mismatch SOURCES test_abi_mismatch.cpp OUTPUT_DIRECTORY ${broken_plugin_dir})
+# Broken on purpose: one per refusal path, in a folder of their own (broken/).
+add_subdirectory(broken)
+set(TRIBOSIM_BROKEN_PLUGIN_DIR ${TRIBOSIM_BROKEN_PLUGIN_DIR} PARENT_SCOPE)
 # The same plugin name in a second folder: a duplicate the loader must report.
 set(duplicate_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins_duplicate)
 set(TRIBOSIM_DUPLICATE_PLUGIN_DIR ${duplicate_plugin_dir} PARENT_SCOPE)
@@ -23,4 +22,4 @@ target_link_libraries(duplicate_test_constant PRIVATE tribosim::sdk)
 set_target_properties(duplicate_test_constant PROPERTIES PREFIX "" OUTPUT_NAME surface.test_constant
                       LIBRARY_OUTPUT_DIRECTORY ${duplicate_plugin_dir})
 add_custom_target(test_plugins DEPENDS surface_test_constant contact_test_linear thermal_test_map friction_test_map
-                  wear_test_uniform criterion_test_threshold contact_test_abi_mismatch duplicate_test_constant)
+                  wear_test_uniform criterion_test_threshold broken_test_plugins duplicate_test_constant)

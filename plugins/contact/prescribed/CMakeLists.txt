@@ -1,1 +1,1 @@
-tribosim_plugin(contact.prescribed SOURCES src/prescribed.cpp TESTS tests/test_prescribed.cpp)
+tribosim_plugin(contact.prescribed SOURCES src/prescribed.cpp TESTS tests/test_prescribed.cpp LIBRARIES tribosim::numerics)

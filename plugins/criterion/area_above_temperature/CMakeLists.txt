@@ -1,1 +1,1 @@
-tribosim_plugin(criterion.area_above_temperature SOURCES src/area_above_temperature.cpp TESTS tests/test_area_above_temperature.cpp)
+tribosim_plugin(criterion.area_above_temperature SOURCES src/area_above_temperature.cpp TESTS tests/test_area_above_temperature.cpp LIBRARIES tribosim::numerics)

@@ -1,1 +1,1 @@
-tribosim_plugin(criterion.max_temperature SOURCES src/max_temperature.cpp TESTS tests/test_max_temperature.cpp)
+tribosim_plugin(criterion.max_temperature SOURCES src/max_temperature.cpp TESTS tests/test_max_temperature.cpp LIBRARIES tribosim::numerics)

@@ -1,1 +1,1 @@
-tribosim_plugin(friction.thermal_switch SOURCES src/thermal_switch.cpp TESTS tests/test_thermal_switch.cpp)
+tribosim_plugin(friction.thermal_switch SOURCES src/thermal_switch.cpp TESTS tests/test_thermal_switch.cpp LIBRARIES tribosim::numerics)

@@ -1,1 +1,1 @@
-tribosim_plugin(surface.cylinder SOURCES src/cylinder.cpp TESTS tests/test_cylinder.cpp)
+tribosim_plugin(surface.cylinder SOURCES src/cylinder.cpp TESTS tests/test_cylinder.cpp LIBRARIES tribosim::numerics)

@@ -1,1 +1,1 @@
-tribosim_plugin(surface.flat SOURCES src/flat.cpp TESTS tests/test_flat.cpp)
+tribosim_plugin(surface.flat SOURCES src/flat.cpp TESTS tests/test_flat.cpp LIBRARIES tribosim::numerics)

@@ -1,1 +1,1 @@
-tribosim_plugin(thermal.flash SOURCES src/flash.cpp TESTS tests/test_flash.cpp)
+tribosim_plugin(thermal.flash SOURCES src/flash.cpp TESTS tests/test_flash.cpp LIBRARIES tribosim::numerics)

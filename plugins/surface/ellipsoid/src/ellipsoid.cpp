@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "tribosim/sdk.hpp"
-#include "tribosim/surface_contribution.hpp"
+#include "tribosim/numerics/surface_contribution.hpp"
 
 namespace {
 

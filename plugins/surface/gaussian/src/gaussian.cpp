@@ -6,7 +6,7 @@
 
 #include "tribosim/numerics/random_surface.hpp"
 #include "tribosim/sdk.hpp"
-#include "tribosim/surface_contribution.hpp"
+#include "tribosim/numerics/surface_contribution.hpp"
 
 namespace {
 

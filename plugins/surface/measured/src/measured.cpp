@@ -8,7 +8,7 @@
 #include "tribosim/numerics/npy.hpp"
 #include "tribosim/numerics/surface_processing.hpp"
 #include "tribosim/sdk.hpp"
-#include "tribosim/surface_contribution.hpp"
+#include "tribosim/numerics/surface_contribution.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 #include <string>
 
 #include "tribosim/sdk.hpp"
-#include "tribosim/surface_contribution.hpp"
+#include "tribosim/numerics/surface_contribution.hpp"
 
 namespace {
 

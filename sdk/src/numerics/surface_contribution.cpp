@@ -1,4 +1,4 @@
-#include "tribosim/surface_contribution.hpp"
+#include "tribosim/numerics/surface_contribution.hpp"
 
 #include <cmath>
 #include <stdexcept>
