@@ -67,8 +67,7 @@ TEST_CASE("loader: a plugin of another ABI is refused with the file and both ver
     SECTION("a version that never existed") {
         std::string message = refusal("contact.test_abi_mismatch");
         CHECK_THAT(message, Catch::Contains(file_of("contact.test_abi_mismatch")));
-        CHECK_THAT(message, Catch::Contains("built for tribosim ABI version " +
-                                            std::to_string(tribosim::kAbiVersion + 1000)));
+        CHECK_THAT(message, Catch::Contains("built for tribosim ABI version 1001,"));
         CHECK_THAT(message, Catch::Contains("this tribosim has " + ours));
         CHECK_THAT(message, Catch::Contains("rebuild the plugin"));
     }

@@ -1,10 +1,10 @@
 // contact.test_abi_mismatch: claims an ABI version this SDK does not have; the loader must
 // refuse it before touching anything else. BROKEN_ABI_VERSION selects the version it claims
-// (default: one that never existed; contact.test_old_abi claims kAbiVersion - 1).
+// (default 1001, a version that never existed; contact.test_old_abi claims kAbiVersion - 1).
 #include "broken_info.hpp"
 
 #ifndef BROKEN_ABI_VERSION
-#define BROKEN_ABI_VERSION (tribosim::kAbiVersion + 1000)
+#define BROKEN_ABI_VERSION 1001
 #endif
 #ifndef BROKEN_NAME
 #define BROKEN_NAME "contact.test_abi_mismatch"
