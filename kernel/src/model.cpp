@@ -257,6 +257,13 @@ std::unique_ptr<Model> build_model(Workflow workflow, PluginRegistry& registry,
             else model->producer[quantity] = node.spec.id;
         }
         for (const auto& quantity : node.io.adds) model->adders[quantity].push_back(node.spec.id);
+        for (const auto& quantity : node.io.accumulates) {  // several accumulators, like adders
+            for (const auto& other : model->nodes)
+                if (other.process && std::count(other.io.adds.begin(), other.io.adds.end(), quantity) != 0)
+                    diagnostics.error("nodes." + node.spec.id, "accumulates '" + quantity + "', to which node '" +
+                                                                   other.spec.id + "' adds per pass");
+            model->adders[quantity].push_back(node.spec.id);
+        }
     }
     for (const auto& [quantity, list] : model->adders)
         if (auto it = model->producer.find(quantity); it != model->producer.end())

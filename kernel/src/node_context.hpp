@@ -9,6 +9,7 @@
 
 #include <spdlog/logger.h>
 
+#include "node_state.hpp"
 #include "runner.hpp"
 
 namespace tribosim::kernel {
@@ -25,6 +26,7 @@ struct LoopState {
     double time_step = 0.0;
     int increment = 0;
     int coupling_iteration = 0;
+    IncrementState start;  // the scene state at the start of the increment (managed old state)
 };
 
 class Context final : public NodeContext {
@@ -36,9 +38,16 @@ public:
 
     const Scene& scene() const override { return model_.workflow.scene; }
 
-    bool has_field(const std::string& name) const override { return store_.fields.count(name) != 0; }
+    bool has_field(const std::string& name) const override {
+        if (reads_old_state(name)) return loop_.start.field(name) != nullptr;
+        return store_.fields.count(name) != 0;
+    }
     const Field& field(const std::string& name) const override {
         check_readable(name);
+        if (reads_old_state(name)) {
+            if (const Field* old = loop_.start.field(name)) return *old;
+            throw std::runtime_error("field '" + name + "' did not exist at the start of the increment; check has_field() first");
+        }
         auto it = store_.fields.find(name);
         if (it == store_.fields.end())
             throw std::runtime_error("field '" + name + "' is not available (yet); check has_field() first");
@@ -60,6 +69,17 @@ public:
     VolumeField& volume_output(const std::string& name) override {
         check_writable(name);
         return store_.volumes[name];
+    }
+
+    const Field& at_increment_start(const std::string& name) const override {
+        if (!contains(node_.io.lagged_reads, name) && !contains(node_.io.accumulates, name))
+            throw std::logic_error("asks for the old state of '" + name +
+                                   "', which its io() declares neither lagged_reads nor accumulates");
+        const Field* old = loop_.start.active() ? loop_.start.field(name) : nullptr;
+        return old != nullptr ? *old : loop_.start.zeros(scene().grid);
+    }
+    double scalar_at_increment_start(const std::string& quantity) const override {
+        return loop_.start.active() ? loop_.start.scalar(node_.spec.id + "." + quantity) : 0.0;
     }
 
     double load() const override { return loop_.load; }
@@ -90,15 +110,23 @@ public:
     void debug(const std::string& message) override { logger_.debug("{}: {}", node_.spec.id, message); }
 
 private:
+    // A lagged read of a quantity this node does not produce itself sees the start-of-increment
+    // value, also when a coupled group runs the node again.
+    bool reads_old_state(const std::string& name) const {
+        const NodeIo& io = node_.io;
+        return loop_.start.active() && contains(io.lagged_reads, name) && !contains(io.writes, name) &&
+               !contains(io.adds, name) && !contains(io.accumulates, name);
+    }
     void check_readable(const std::string& name) const {
         const NodeIo& io = node_.io;
         if (contains(io.reads, name) || contains(io.optional_reads, name) || contains(io.lagged_reads, name) ||
-            contains(io.writes, name) || contains(io.adds, name))
+            contains(io.writes, name) || contains(io.adds, name) || contains(io.accumulates, name))
             return;
         throw std::logic_error("reads '" + name + "', which its io() does not declare");
     }
     void check_writable(const std::string& name) const {
-        if (contains(node_.io.writes, name) || contains(node_.io.adds, name)) return;
+        if (contains(node_.io.writes, name) || contains(node_.io.adds, name) || contains(node_.io.accumulates, name))
+            return;
         throw std::logic_error("writes '" + name + "', which its io() does not declare");
     }
 

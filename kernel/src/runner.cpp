@@ -144,6 +144,7 @@ RunResult run_model(Model& model, Store& store, const RunOptions& options) {
         double change = 0.0;
         for (int iteration = 0; iteration < group.max_iterations; ++iteration) {
             state.coupling_iteration = iteration;
+            state.start.begin_group_iteration(model, store, step.nodes, iteration);  // accumulated: once per increment
             zero_added(step.nodes);
             for (const auto& id : step.nodes) {
                 ModelNode& node = model.node(id);
@@ -199,6 +200,7 @@ RunResult run_model(Model& model, Store& store, const RunOptions& options) {
         for (int increment = 0; increment < loop.increments; ++increment) {
             state.increment = increment;
             state.coupling_iteration = 0;
+            state.start.begin_increment(model, store);  // commits the previous increment's state
             if (loop.type == LoopProgram::Type::increments) {
                 state.time_step = loop.time_step;
                 state.time = (increment + 1) * loop.time_step;

@@ -28,6 +28,38 @@ double TestContext::scalar(const std::string& quantity) const {
     return it->second;
 }
 
+// ---- managed old state ----
+const Field& TestContext::at_increment_start(const std::string& name) const {
+    auto it = start_fields.find(name);
+    if (it != start_fields.end()) return it->second;
+    if (zeros_.rows() != scene_.grid.nx || zeros_.cols() != scene_.grid.ny) zeros_ = scene_.grid.zeros();
+    return zeros_;
+}
+
+double TestContext::scalar_at_increment_start(const std::string& quantity) const {
+    auto it = start_scalars.find(quantity);
+    return it == start_scalars.end() ? 0.0 : it->second;
+}
+
+void TestContext::begin_increment(int n) {
+    increment_value = n;
+    coupling_iteration_value = 0;
+    start_fields = fields;
+    start_scalars = scalars;
+}
+
+void TestContext::begin_coupling_iteration(int iteration, const NodeIo& io) {
+    coupling_iteration_value = iteration;
+    if (iteration == 0) return;
+    for (const auto& name : io.accumulates) {
+        if (auto it = start_fields.find(name); it != start_fields.end())
+            fields[name] = it->second;
+        else
+            fields.erase(name);
+    }
+}
+// ---- end of managed old state ----
+
 Scene make_scene(int nx, int ny, double spacing, Boundary boundary, const Material& upper,
                  const Material& lower) {
     Scene scene;

@@ -41,6 +41,19 @@ public:
 
     double scalar(const std::string& quantity) const;
 
+    // ---- managed old state (NodeContext::at_increment_start, scalar_at_increment_start) ----
+    // The test drives the increments as the kernel does: begin_increment(n) commits the current
+    // fields and scalars as the old state of increment n; begin_coupling_iteration(k, io) is what
+    // a coupled group does before it runs a node again (k > 0 restores what `io` accumulates).
+    // Lagged reads here see `fields` as set by the test.
+    const Field& at_increment_start(const std::string& name) const override;
+    double scalar_at_increment_start(const std::string& quantity) const override;
+    void begin_increment(int n);
+    void begin_coupling_iteration(int iteration, const NodeIo& io);
+    std::map<std::string, Field> start_fields;
+    std::map<std::string, double> start_scalars;
+    // ---- end of managed old state ----
+
     std::map<std::string, Field> fields;
     std::map<std::string, VolumeField> volumes;
     std::map<std::string, double> scalars;
@@ -58,6 +71,7 @@ public:
 
 private:
     Scene scene_;
+    mutable Field zeros_;  // managed old state: a field absent at the start of the increment
 };
 
 // A scene of two bodies "upper" and "lower" on an nx-by-ny grid with spacing dx = dy.

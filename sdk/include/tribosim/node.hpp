@@ -38,15 +38,25 @@ public:
     virtual void configure(const Params& params, const Scene& scene) = 0;
 };
 
-// What a process node reads and writes: the edges of the workflow graph.
+// What a process node reads and writes: the edges of the workflow graph. An aggregate, written
+// with designated initialisers: `return {.reads = {"pressure"}, .accumulates = {depth_}};`
 struct NodeIo {
-    std::vector<std::string> reads;           // needed in the same pass; a producer must exist
-    std::vector<std::string> optional_reads;  // used when some node produces them
-    std::vector<std::string> lagged_reads;    // value from the previous increment (no edge)
-    std::vector<std::string> writes;          // one producer per quantity
-    std::vector<std::string> adds;            // additive contributions: zeroed, then every adder adds
+    std::vector<std::string> reads = {};           // needed in the same pass; a producer must exist
+    std::vector<std::string> optional_reads = {};  // used when some node produces them
+    // Value at the start of the current increment (no edge): what the previous increment left,
+    // also when a coupled group runs this node again; the same inside and outside a group.
+    std::vector<std::string> lagged_reads = {};
+    std::vector<std::string> writes = {};          // one producer per quantity
+    std::vector<std::string> adds = {};            // additive contributions: zeroed, then every adder adds
+    // Cumulative quantities (wear depth, permanent depression): output(name) holds the value
+    // before this node's contribution of the current increment; the node adds its increment
+    // to it. The kernel keeps the value at the start of each coupled-group pass and restores
+    // it whenever the group runs the node again, so every increment counts once; it is never
+    // zeroed between increments. One or more accumulators per quantity, none of which writes
+    // or adds it. Readers in the same pass see the current value, lagged readers the value at
+    // the start of the increment.
+    std::vector<std::string> accumulates = {};
 };
-
 enum class Phase {
     setup,      // runs once before the first increment (geometry, generated surfaces)
     increment,  // runs in every increment / coupling iteration
@@ -60,8 +70,9 @@ public:
 
     virtual bool has_field(const std::string& name) const = 0;
     virtual const Field& field(const std::string& name) const = 0;   // throws if absent
-    // A field this node declared in writes/adds; grid-shaped, zero on first use, kept between
-    // increments (so a solver can warm start from its previous result).
+    // A field this node declared in writes/adds/accumulates; grid-shaped, zero on first use, kept
+    // between increments (so a solver can warm start from its previous result). A field in
+    // lagged_reads reads (field, has_field) as it was at the start of the increment.
     virtual Field& output(const std::string& name) = 0;
 
     virtual bool has_volume(const std::string& name) const = 0;
@@ -76,6 +87,14 @@ public:
     virtual double time_step() const = 0;          // s
     virtual int increment() const = 0;             // 0-based; 0 for a single solve
     virtual int coupling_iteration() const = 0;    // 0-based within a coupled group
+
+    // Managed old state (the value at the start of the current increment, committed once per
+    // increment by the kernel; during the setup phase: the start of the run). For a field this
+    // node declares in lagged_reads or accumulates; a field that did not exist yet reads as zero.
+    virtual const Field& at_increment_start(const std::string& name) const = 0;
+    // This node's own scalar at the start of the current increment (0 if it had none), for
+    // cumulative scalars: set_scalar("wear_volume", scalar_at_increment_start("wear_volume") + dV).
+    virtual double scalar_at_increment_start(const std::string& quantity) const = 0;
 
     // Recorded as "<node id>.<quantity>" in summary.json and series.csv.
     virtual void set_scalar(const std::string& quantity, double value) = 0;
