@@ -48,7 +48,8 @@ std::string Model::dot() const {
 namespace {
 
 bool is_service_kind(const std::string& kind) {
-    return kind == "hardness_profile" || kind == "growth" || kind == "layer_material";
+    return kind == "hardness_profile" || kind == "growth" || kind == "layer_material" ||
+           kind == "wear_coefficient";
 }
 
 // Checks one parameter value against its spec; returns the typed value or records an error.

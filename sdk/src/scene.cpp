@@ -54,7 +54,8 @@ std::optional<std::string> ProcessNode::skip_reason(const NodeContext&) const { 
 const std::vector<std::string>& plugin_kinds() {
     static const std::vector<std::string> kinds{"surface",   "contact",          "stress", "thermal",
                                                 "friction",  "wear",             "criterion",
-                                                "hardness_profile", "growth", "layer_material"};
+                                                "hardness_profile", "growth", "layer_material",
+                                                "wear_coefficient"};
     return kinds;
 }
 
@@ -70,6 +71,7 @@ bool implements_kind(const Plugin& plugin, const std::string& kind) {
     if (kind == "hardness_profile") return dynamic_cast<const HardnessProfile*>(p) != nullptr;
     if (kind == "growth") return dynamic_cast<const GrowthModel*>(p) != nullptr;
     if (kind == "layer_material") return dynamic_cast<const LayerMaterial*>(p) != nullptr;
+    if (kind == "wear_coefficient") return dynamic_cast<const WearCoefficient*>(p) != nullptr;
     return false;
 }
 
@@ -88,4 +90,5 @@ Criterion::~Criterion() = default;
 HardnessProfile::~HardnessProfile() = default;
 GrowthModel::~GrowthModel() = default;
 LayerMaterial::~LayerMaterial() = default;
+WearCoefficient::~WearCoefficient() = default;
 }  // namespace tribosim

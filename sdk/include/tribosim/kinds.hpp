@@ -97,6 +97,19 @@ public:
     virtual LayerProperties properties(double pressure, double temperature) const = 0;
 };
 
+// wear_coefficient: a local wear coefficient k(p, T, mu) in m^2/N for wear laws of the Archard
+// shape (dh = k p dS), referenced by such a law through a `node` parameter (wear.archard's
+// `coefficient_node`). The referencing node reads the fields listed by reads() and passes its
+// own context to evaluate(), which must only read those fields and "pressure".
+class WearCoefficient : public ServicePlugin {
+public:
+    ~WearCoefficient() override;
+    static constexpr std::string_view kind_name = "wear_coefficient";
+    virtual std::vector<std::string> reads() const { return {}; }
+    // Fills `coefficient` (grid-shaped, m^2/N) for the current state of `context`.
+    virtual void evaluate(const NodeContext& context, Field& coefficient) const = 0;
+};
+
 // The kind names as used in plugin names ("contact.polonsky_keer") and PluginInfo::kind.
 const std::vector<std::string>& plugin_kinds();
 // Whether `plugin` implements the interface of `kind`.

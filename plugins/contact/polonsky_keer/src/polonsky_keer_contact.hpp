@@ -98,13 +98,13 @@ public:
     }
 
     NodeIo io() const override {
-        NodeIo io;
-        // a body without a surface node is flat
-        io.optional_reads = {height_[0], height_[1], "friction_coefficient"};
-        io.lagged_reads = {wear_[0], wear_[1], adhesive_wear_[0], adhesive_wear_[1]};
-        if (hardness_cap_) io.lagged_reads.push_back("plastic_displacement");
-        io.writes = {"pressure", "gap", "normal_displacement", "contact_mask", "shear_traction"};
-        if (hardness_cap_) io.writes.push_back("plastic_displacement");
+        NodeIo io{.optional_reads = {height_[0], height_[1], "friction_coefficient"},  // no surface node: flat
+                  .lagged_reads = {wear_[0], wear_[1], adhesive_wear_[0], adhesive_wear_[1]},
+                  .writes = {"pressure", "gap", "normal_displacement", "contact_mask", "shear_traction"}};
+        if (hardness_cap_) {
+            io.lagged_reads.push_back("plastic_displacement");
+            io.writes.push_back("plastic_displacement");
+        }
         return io;
     }
 
@@ -116,10 +116,7 @@ public:
             solver_ = std::make_unique<numerics::PolonskyKeerSolver>(grid, pair);
         }
         // the permanent depression at the start of this increment (unchanged by coupling passes)
-        if (hardness_cap_ && context.increment() != plastic_increment_) {
-            plastic_base_ = context.has_field("plastic_displacement") ? context.field("plastic_displacement") : grid.zeros();
-            plastic_increment_ = context.increment();
-        }
+        const Field* plastic_base = hardness_cap_ ? &context.at_increment_start("plastic_displacement") : nullptr;
 
         // separation before loading: s = sum of the (worn, plastically depressed) heights,
         // h = max(s) - s (heights are positive towards the counter body)
@@ -129,7 +126,7 @@ public:
             if (context.has_field(wear_[b])) summit -= checked(context, wear_[b]);
             if (context.has_field(adhesive_wear_[b])) summit -= checked(context, adhesive_wear_[b]);
         }
-        if (hardness_cap_) summit -= plastic_base_;
+        if (hardness_cap_) summit -= *plastic_base;
         separation_ = summit.maxCoeff() - summit;
 
         numerics::ContactSettings settings = settings_;
@@ -155,7 +152,7 @@ public:
         Field& displacement = context.output("normal_displacement");
         Field* plastic = hardness_cap_ ? &context.output("plastic_displacement") : nullptr;
         solver_->surface_fields(separation_, pressure, &gap, &displacement, plastic);
-        if (plastic != nullptr) *plastic += plastic_base_;
+        if (plastic != nullptr) *plastic += *plastic_base;
         context.output("contact_mask") = (pressure > 0.0).cast<double>();
         Field& shear = context.output("shear_traction");
         if (have_friction_field) shear = *settings.friction * pressure;
@@ -213,8 +210,6 @@ private:
     std::string height_[2], wear_[2], adhesive_wear_[2];
     std::unique_ptr<numerics::PolonskyKeerSolver> solver_;
     Field separation_;
-    Field plastic_base_;
-    int plastic_increment_ = -1;
 };
 
 }  // namespace tribosim::contact

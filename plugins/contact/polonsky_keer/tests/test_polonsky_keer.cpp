@@ -113,12 +113,18 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     const Field first = context.fields.at("plastic_displacement");
     CHECK(first.maxCoeff() > 0.0);
     // next increment, same load: the depressed surface now carries the load elastically
-    context.increment_value = 1;
+    context.begin_increment(1);
     node.run(context);
     REQUIRE(context.converged);
-    const Field& second = context.fields.at("plastic_displacement");
+    const Field second = context.fields.at("plastic_displacement");
     CHECK((second - first).minCoeff() >= 0.0);                      // permanent: never decreases
     CHECK((second - first).maxCoeff() < 0.05 * first.maxCoeff());  // little new plastic flow
+    // a coupled group runs the node again in the same increment: the depression of the start of
+    // the increment is the base again, so the new plastic flow is not added twice
+    context.begin_coupling_iteration(1, io);
+    node.run(context);
+    REQUIRE(context.converged);
+    CHECK((context.fields.at("plastic_displacement") - second).abs().maxCoeff() <= 1e-6 * first.maxCoeff());
 
     context.load_value = 1.01 * 0.5e9 * grid.area();
     CHECK_THROWS_WITH(node.run(context), Catch::Contains("exceeds hardness x domain area"));

@@ -1,95 +1,88 @@
-#include "archard.hpp"
-
+// wear.archard: local Archard wear dh = k p dS in load/slide increments (Paper C eq. 26).
 #include <algorithm>
 
-namespace tribosim::wear {
+#include "tribosim/numerics/wear_distribution.hpp"
+#include "tribosim/sdk.hpp"
 
-ParameterSchema ArchardWear::schema() {
-    return ParameterSchema()
-        .number("coefficient", "m^2/N", "specific wear rate k, m^3 per N of load and m of sliding")
-        .body("body", "body that receives the fraction `split` of the wear")
-        .number("split", "1", "fraction of the worn volume given to `body`; the rest goes to the other body", 1.0,
-                {0.0, 1.0})
-        .number("track_length", "m", "track length over which a moving body's wear is spread (0: grid length)", 0.0,
-                {0.0});
-}
+namespace {
 
-void ArchardWear::configure(const Params& params, const Scene& scene) {
-    coefficient_ = params.number("coefficient");
-    track_length_ = params.number("track_length");
-    grid_ = scene.grid;
-    if (track_length_ == 0.0) track_length_ = grid_.length_x();
-    if (track_length_ < grid_.length_x())
-        throw ParameterError("track_length", "must not be shorter than the grid along x");
-    int worn;
-    try {
-        worn = scene.body_index(params.string("body"));
-    } catch (const std::out_of_range&) {
-        throw ParameterError("body", "no body named '" + params.string("body") + "'");
+using namespace tribosim;
+
+class ArchardWear final : public WearLaw {
+public:
+    static ParameterSchema schema() {
+        return ParameterSchema()
+            .number("coefficient", "m^2/N", "specific wear rate k, m^3 per N of load and m of sliding (leave 0 "
+                    "with coefficient_node)", 0.0, {0.0})
+            .node("coefficient_node", "wear_coefficient", "local coefficient k(p, T, mu) (replaces coefficient)",
+                  false)
+            .body("body", "body that receives the fraction `split` of the wear")
+            .number("split", "1", "fraction of the worn volume given to `body`; the rest goes to the other body", 1.0,
+                    {0.0, 1.0})
+            .number("track_length", "m", "track length over which a moving body's wear is spread (0: grid length)",
+                    0.0, {0.0});
     }
-    const double split = params.number("split");
-    shares_.clear();
-    for (int index : {worn, 1 - worn}) {
-        const double fraction = index == worn ? split : 1.0 - split;
-        if (fraction <= 0.0) continue;
-        BodyShare share;
-        share.field = "wear_depth." + scene.bodies[index].name;
-        share.fraction = fraction;
-        share.moving = scene.bodies[index].speed != 0.0;
-        share.depth_at_start = grid_.zeros();
-        shares_.push_back(std::move(share));
-    }
-    current_increment_ = -1;
-    volume_at_start_ = 0.0;
-    last_volume_increment_ = 0.0;
-}
 
-NodeIo ArchardWear::io() const {
-    NodeIo io;
-    io.reads = {"pressure"};
-    for (const auto& share : shares_) io.writes.push_back(share.field);
-    return io;
-}
-
-void ArchardWear::run(NodeContext& context) {
-    const Field& pressure = context.field("pressure");
-    const double sliding = context.sliding_increment();
-    const int increment = context.increment();
-    if (increment != current_increment_) {
-        // A new increment starts from the depth worn so far; increment 0 (a new run) from none.
-        for (auto& share : shares_) {
-            if (increment == 0)
-                share.depth_at_start.setZero();
-            else
-                share.depth_at_start = context.output(share.field);
+    void configure(const Params& params, const Scene& scene) override {
+        coefficient_ = params.number("coefficient");
+        local_coefficient_ = nullptr;
+        if (params.has_node("coefficient_node") && !params.node_id("coefficient_node").empty()) {
+            if (coefficient_ != 0.0)
+                throw ParameterError("coefficient", "give coefficient or coefficient_node, not both");
+            local_coefficient_ = &params.node<WearCoefficient>("coefficient_node");
         }
-        volume_at_start_ = increment == 0 ? 0.0 : volume_at_start_ + last_volume_increment_;
-        current_increment_ = increment;
+        grid_ = scene.grid;
+        track_length_ = params.number("track_length");
+        if (track_length_ == 0.0) track_length_ = grid_.length_x();
+        if (track_length_ < grid_.length_x())
+            throw ParameterError("track_length", "must not be shorter than the grid along x");
+        shares_ = numerics::wear_shares(scene, params.string("body"), params.number("split"));
     }
 
-    const double volume_increment = coefficient_ * sliding * pressure.sum() * grid_.cell_area();
-    line_load_ = pressure.colwise().sum() * grid_.dx;  // per grid line y_j: sum_i p dx
-    double max_depth = 0.0;
-    for (auto& share : shares_) {
-        Field& depth = context.output(share.field);
-        const double scale = share.fraction * coefficient_ * sliding;
-        if (share.moving) {
-            // Spread along the track: uniform in x, conserving the volume of each grid line.
-            for (int i = 0; i < grid_.nx; ++i)
-                depth.row(i) = share.depth_at_start.row(i) + scale / track_length_ * line_load_;
-        } else {
-            depth = share.depth_at_start + scale * pressure;
+    NodeIo io() const override {
+        NodeIo io{.reads = {"pressure"}};
+        if (local_coefficient_ != nullptr) {
+            const auto extra = local_coefficient_->reads();
+            io.reads.insert(io.reads.end(), extra.begin(), extra.end());
         }
-        max_depth = std::max(max_depth, depth.maxCoeff());
+        for (const auto& share : shares_) io.accumulates.push_back(share.field);
+        return io;
     }
-    last_volume_increment_ = volume_increment;
 
-    context.set_scalar("wear_volume", volume_at_start_ + volume_increment);
-    context.set_scalar("max_wear_depth", max_depth);
-    context.set_scalar("wear_rate", coefficient_ * pressure.sum() * grid_.cell_area());  // dW/dS = k F
-}
+    void run(NodeContext& context) override {
+        const Field& pressure = context.field("pressure");
+        const double sliding = context.sliding_increment();
+        // local removal per unit sliding and per unit k: p; with a local coefficient k p
+        const Field* local = &pressure;
+        double k = coefficient_;
+        if (local_coefficient_ != nullptr) {
+            local_coefficient_->evaluate(context, coefficient_field_);
+            local_wear_ = coefficient_field_ * pressure;
+            local = &local_wear_;
+            k = 1.0;
+        }
+        double max_depth = 0.0;
+        for (const auto& share : shares_) {
+            Field& depth = context.output(share.field);  // the depth at the start of the increment
+            numerics::add_wear(depth, *local, share.fraction * k * sliding, share, track_length_, grid_, line_);
+            max_depth = std::max(max_depth, depth.maxCoeff());
+        }
+        const double volume_increment = k * sliding * local->sum() * grid_.cell_area();  // W = k F S (eq. 25)
+        context.set_scalar("wear_volume", context.scalar_at_increment_start("wear_volume") + volume_increment);
+        context.set_scalar("max_wear_depth", max_depth);
+        context.set_scalar("wear_rate", k * local->sum() * grid_.cell_area());  // dW/dS = k F
+    }
 
-}  // namespace tribosim::wear
+private:
+    double coefficient_ = 0.0;   // m^2/N
+    const WearCoefficient* local_coefficient_ = nullptr;
+    double track_length_ = 0.0;  // m
+    Grid grid_;
+    std::vector<numerics::WearShare> shares_;
+    Field coefficient_field_, local_wear_, line_;  // work arrays
+};
 
-TRIBOSIM_PLUGIN(tribosim::wear::ArchardWear, "archard", "1.0.0",
+}  // namespace
+
+TRIBOSIM_PLUGIN(ArchardWear, "archard", "1.0.0",
                 "local Archard wear dh = k p dS, given to one body or split between the two")

@@ -41,20 +41,14 @@ void SevereAdhesiveWear::configure(const Params& params, const Scene& scene) {
                                                             "temperature_body");
     output_field_ = "adhesive_wear_depth." + scene.bodies[worn].name;
     grid_ = scene.grid;
-    depth_at_start_ = grid_.zeros();
-    current_increment_ = -1;
-    volume_at_start_ = 0.0;
-    last_volume_increment_ = 0.0;
 }
 
 NodeIo SevereAdhesiveWear::io() const {
-    NodeIo io;
-    io.reads = {"von_mises"};
+    NodeIo io{.reads = {"von_mises"}, .accumulates = {output_field_}};
     if (failure_ == Failure::temperature)
         io.reads.insert(io.reads.end(), temperature_fields_.begin(), temperature_fields_.end());
     else
         io.reads.push_back("friction_coefficient");
-    io.writes = {output_field_};
     return io;
 }
 
@@ -104,19 +98,7 @@ void SevereAdhesiveWear::run(NodeContext& context) {
         failure_limit = friction_threshold_;
     }
 
-    const int increment = context.increment();
-    if (increment != current_increment_) {
-        // A new increment starts from the depth removed so far; increment 0 (a new run) from none.
-        if (increment == 0)
-            depth_at_start_.setZero();
-        else
-            depth_at_start_ = context.output(output_field_);
-        volume_at_start_ = increment == 0 ? 0.0 : volume_at_start_ + last_volume_increment_;
-        current_increment_ = increment;
-    }
-
-    Field& depth = context.output(output_field_);
-    depth = depth_at_start_;
+    Field& depth = context.output(output_field_);  // the depth at the start of the increment
     double removed_sum = 0.0;
     std::size_t removed_cells = 0;
     for (int i = 0; i < grid_.nx; ++i)
@@ -128,9 +110,8 @@ void SevereAdhesiveWear::run(NodeContext& context) {
             removed_sum += removed;
             ++removed_cells;
         }
-    last_volume_increment_ = removed_sum * grid_.cell_area();
-
-    context.set_scalar("removed_volume", volume_at_start_ + last_volume_increment_);
+    context.set_scalar("removed_volume",
+                       context.scalar_at_increment_start("removed_volume") + removed_sum * grid_.cell_area());
     context.set_scalar("max_removed_depth", depth.maxCoeff());
     context.set_scalar("removed_area_fraction", static_cast<double>(removed_cells) / grid_.size());
 }

@@ -30,10 +30,6 @@ private:
     std::vector<std::string> temperature_fields_;
     std::string output_field_;
     Grid grid_;
-    int current_increment_ = -1;
-    Field depth_at_start_;
-    double volume_at_start_ = 0.0;       // m^3, removed before the current increment
-    double last_volume_increment_ = 0.0; // m^3, removed in the current increment
     Field temperature_;
 };
 

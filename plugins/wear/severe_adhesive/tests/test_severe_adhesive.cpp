@@ -104,13 +104,16 @@ TEST_CASE("severe removal by the friction signal, accumulated per increment", "[
     friction(1, 2) = 0.4;
     friction(0, 4) = 0.4;  // 2.2 GPa: below the 2.4 GPa yield given here
     context.fields["friction_coefficient"] = friction;
+    CHECK(law.io().accumulates == std::vector<std::string>{"adhesive_wear_depth.pin"});
+    context.begin_increment(0);
     law.run(context);
     // yield 2.4 GPa: (1,1) layers 0-2 at 2.5 GPa (layer 3 at 2.1 GPa is elastic), (1,2) layers 0-2.
     CHECK(context.field("adhesive_wear_depth.pin")(1, 1) == Approx(3.0 * kLayer));
     CHECK(context.field("adhesive_wear_depth.pin")(0, 4) == 0.0);
-    law.run(context);  // the same increment again: recomputed, not added
+    context.begin_coupling_iteration(1, law.io());  // a coupled group runs it again: counted once
+    law.run(context);
     CHECK(context.field("adhesive_wear_depth.pin").sum() == Approx(6.0 * kLayer));
-    context.increment_value = 1;
+    context.begin_increment(1);
     law.run(context);  // next increment: a further removal on top
     CHECK(context.field("adhesive_wear_depth.pin")(1, 1) == Approx(6.0 * kLayer));
     CHECK(context.scalar("removed_volume") == Approx(12.0 * kLayer * scene.grid.cell_area()).epsilon(1e-14));
