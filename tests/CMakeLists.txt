@@ -42,3 +42,9 @@ add_dependencies(integration_tests tribosim contact_polonsky_keer thermal_flash 
                  criterion_area_above_temperature criterion_max_temperature criterion_friction_above)
 add_test(NAME integration COMMAND integration_tests)
 set_tests_properties(integration PROPERTIES LABELS "integration")
+
+# The quick-start wear law of docs/plugins.md, built out of tree and run in a coupled group;
+# lagged reads and accumulated wear inside and outside a coupled group.
+add_test(NAME quick_start_wear_law
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_start/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(quick_start_wear_law PROPERTIES LABELS "install")
