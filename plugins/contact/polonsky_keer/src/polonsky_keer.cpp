@@ -1,7 +1,222 @@
-#include "polonsky_keer_contact.hpp"
+// contact.polonsky_keer: elastic (optionally hardness-capped) normal contact of the two rough
+// bodies of the scene; the solver core is tribosim/numerics/polonsky_keer.hpp.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
 
 #include "tribosim/abi.hpp"
+#include "tribosim/errors.hpp"
+#include "tribosim/kinds.hpp"
+#include "tribosim/numerics/polonsky_keer.hpp"
+#include "tribosim/params.hpp"
 
-TRIBOSIM_PLUGIN(tribosim::contact::PolonskyKeerContact, "polonsky_keer", "1.0.0",
+namespace {
+
+using namespace tribosim;
+
+class PolonskyKeerContact final : public ContactModel {
+public:
+    static ParameterSchema schema() {
+        return ParameterSchema()
+            .string("control", "load: the loop's normal load is carried; approach: the rigid approach is prescribed",
+                    "load", {"load", "approach"})
+            .number("approach", "m", "rigid approach from first touch of the unloaded surfaces (control = approach)",
+                    0.0)
+            .number("tolerance", "1", "relative pressure change dx dy sum|p - p_old| / F at which the iteration stops",
+                    1e-10, {0.0, 1.0, true})
+            .integer("max_iterations", "conjugate gradient iteration cap", 10000, {1, 1e9})
+            .boolean("hardness_cap", "bound the pressure by the hardness (elastic-perfectly-plastic surface)", false)
+            .number("hardness", "Pa", "hardness for the cap; 0: the smaller hardness of the scene's materials", 0.0,
+                    {0.0})
+            .number("friction", "1", "friction coefficient mu where no friction_coefficient field is produced", 0.0,
+                    {0.0, 10.0})
+            .boolean("shear_coupling", "include the normal displacement due to the traction q = mu p (dissimilar materials)",
+                     false)
+            .number("contact_length", "m",
+                    "line contact: length of the real contact along y; the mesh carries load * L_mesh / "
+                    "contact_length. 0: the load is the load on the mesh",
+                    0.0, {0.0})
+            .boolean("warm_start", "start from the previous increment's pressure", true)
+            .boolean("preconditioned",
+                     "precondition the conjugate gradient with the inverse Boussinesq operator E* |k| / 2 (Vollebregt "
+                     "2014): same solution, 2-5 times fewer iterations (with a hardness cap checked by the plain iteration)",
+                     true)
+            .string("direction_update",
+                    "conjugate direction across contact-set changes: polak_ribiere (continued, Vollebregt 2014 "
+                    "bound-constrained CG) or restart (steepest descent after each change, Polonsky & Keer 1999)",
+                    "polak_ribiere", {"polak_ribiere", "restart"});
+    }
+
+    void configure(const Params& params, const Scene& scene) override {
+        scene_ = scene;
+        const Grid& grid = scene.grid;
+        if (grid.nx < 1 || grid.ny < 1 || !(grid.dx > 0.0) || !(grid.dy > 0.0))
+            throw ParameterError("scene.grid", "contact.polonsky_keer needs a grid with positive spacing");
+        for (const Body& body : scene.bodies)
+            if (!(body.material.youngs_modulus > 0.0))
+                throw ParameterError("scene", "body '" + body.name + "' needs a positive Young's modulus");
+        settings_.control = params.string("control") == "approach" ? numerics::ContactControl::approach
+                                                                   : numerics::ContactControl::load;
+        settings_.approach = params.number("approach");
+        settings_.tolerance = params.number("tolerance");
+        settings_.preconditioned = params.boolean("preconditioned");
+        settings_.direction_update = params.string("direction_update") == "restart"
+                                         ? numerics::ContactSettings::DirectionUpdate::restart
+                                         : numerics::ContactSettings::DirectionUpdate::polak_ribiere;
+        settings_.max_iterations = static_cast<int>(params.integer("max_iterations"));
+        settings_.friction_coefficient = params.number("friction");
+        settings_.shear_coupling = params.boolean("shear_coupling");
+        warm_start_ = params.boolean("warm_start");
+        hardness_cap_ = params.boolean("hardness_cap");
+        if (hardness_cap_) {
+            double hardness = params.number("hardness");
+            if (hardness == 0.0) {
+                for (const Body& body : scene.bodies)
+                    if (body.material.hardness > 0.0)
+                        hardness = hardness == 0.0 ? body.material.hardness : std::min(hardness, body.material.hardness);
+            }
+            if (!(hardness > 0.0))
+                throw ParameterError("hardness", "hardness_cap needs a hardness: set the parameter or a material hardness");
+            settings_.hardness = hardness;
+        } else if (params.number("hardness") != 0.0) {
+            throw ParameterError("hardness", "is used only with hardness_cap = true");
+        }
+        contact_length_ = params.number("contact_length");
+        if (contact_length_ > 0.0 && grid.boundary != Boundary::line_contact)
+            throw ParameterError("contact_length", "applies to a line_contact grid only");
+        if (settings_.control == numerics::ContactControl::approach && grid.boundary == Boundary::line_contact)
+            throw ParameterError("control",
+                                 "approach control is undefined for line contact (the approach of a half-space line "
+                                 "contact diverges logarithmically); use load control");
+        if (settings_.control == numerics::ContactControl::approach && contact_length_ > 0.0)
+            throw ParameterError("contact_length", "is a load scaling; it has no meaning with control = approach");
+        for (int b = 0; b < 2; ++b) {
+            height_[b] = "height." + scene.bodies[b].name;
+            wear_[b] = "wear_depth." + scene.bodies[b].name;
+            adhesive_wear_[b] = "adhesive_wear_depth." + scene.bodies[b].name;
+        }
+    }
+
+    NodeIo io() const override {
+        NodeIo io{.optional_reads = {height_[0], height_[1], "friction_coefficient"},  // no surface node: flat
+                  .lagged_reads = {wear_[0], wear_[1], adhesive_wear_[0], adhesive_wear_[1]},
+                  .writes = {"pressure", "gap", "normal_displacement", "contact_mask", "shear_traction"}};
+        if (hardness_cap_) {
+            io.lagged_reads.push_back("plastic_displacement");
+            io.writes.push_back("plastic_displacement");
+        }
+        return io;
+    }
+
+    void run(NodeContext& context) override {
+        const Grid& grid = scene_.grid;
+        if (!solver_) {
+            numerics::ElasticPair pair{scene_.bodies[0].material.youngs_modulus, scene_.bodies[0].material.poisson_ratio,
+                                       scene_.bodies[1].material.youngs_modulus, scene_.bodies[1].material.poisson_ratio};
+            solver_ = std::make_unique<numerics::PolonskyKeerSolver>(grid, pair);
+        }
+        // the permanent depression at the start of this increment (unchanged by coupling passes)
+        const Field* plastic_base = hardness_cap_ ? &context.at_increment_start("plastic_displacement") : nullptr;
+
+        // separation before loading: s = sum of the (worn, plastically depressed) heights,
+        // h = max(s) - s (heights are positive towards the counter body)
+        Field summit = grid.zeros();
+        for (int b = 0; b < 2; ++b) {
+            if (context.has_field(height_[b])) summit += checked(context, height_[b]);
+            if (context.has_field(wear_[b])) summit -= checked(context, wear_[b]);
+            if (context.has_field(adhesive_wear_[b])) summit -= checked(context, adhesive_wear_[b]);
+        }
+        if (hardness_cap_) summit -= *plastic_base;
+        separation_ = summit.maxCoeff() - summit;
+
+        numerics::ContactSettings settings = settings_;
+        const double mesh_fraction = contact_length_ > 0.0 ? grid.length_y() / contact_length_ : 1.0;
+        settings.load = context.load() * mesh_fraction;  // Paper C eq. 31
+        if (settings.control == numerics::ContactControl::load) {
+            if (!(context.load() >= 0.0)) throw InputError("loop.load", "the normal load must be >= 0 N");
+            if (hardness_cap_ && settings.load > settings.hardness * grid.area())
+                throw InputError("loop.load", "load on the mesh " + std::to_string(settings.load) +
+                                                  " N exceeds hardness x domain area = " +
+                                                  std::to_string(settings.hardness * grid.area()) +
+                                                  " N: the hardness-capped surface cannot carry it");
+        }
+        const bool have_friction_field = context.has_field("friction_coefficient");
+        if (have_friction_field) settings.friction = &checked(context, "friction_coefficient");
+
+        Field& pressure = context.output("pressure");
+        settings.warm_start = warm_start_ && pressure.size() == static_cast<Eigen::Index>(grid.size()) &&
+                              pressure.maxCoeff() > 0.0;
+        const numerics::ContactResult result = solver_->solve(separation_, settings, pressure);
+
+        Field& gap = context.output("gap");
+        Field& displacement = context.output("normal_displacement");
+        Field* plastic = hardness_cap_ ? &context.output("plastic_displacement") : nullptr;
+        solver_->surface_fields(separation_, pressure, &gap, &displacement, plastic);
+        if (plastic != nullptr) *plastic += *plastic_base;
+        context.output("contact_mask") = (pressure > 0.0).cast<double>();
+        Field& shear = context.output("shear_traction");
+        if (have_friction_field) shear = *settings.friction * pressure;
+        else shear = settings.friction_coefficient * pressure;
+
+        // scalars
+        const double cell_area = grid.cell_area();
+        const double contact_area = static_cast<double>(result.contact_points) * cell_area;
+        context.set_scalar("load", result.load / mesh_fraction);
+        if (grid.boundary == Boundary::line_contact) context.set_scalar("load_per_length", result.load / grid.length_y());
+        context.set_scalar("max_pressure", pressure.maxCoeff());
+        context.set_scalar("mean_pressure", contact_area > 0.0 ? result.load / contact_area : 0.0);
+        context.set_scalar("contact_area", contact_area);
+        context.set_scalar("contact_fraction", static_cast<double>(result.contact_points) / grid.size());
+        context.set_scalar("approach", result.approach);
+        context.set_scalar("contact_width", contact_width(pressure));
+        context.set_scalar("iterations", result.iterations);
+        context.set_scalar("residual", result.residual);
+        if (hardness_cap_)
+            context.set_scalar("plastic_fraction",
+                               result.contact_points > 0 ? static_cast<double>(result.capped_points) / result.contact_points : 0.0);
+        context.report_convergence(result.iterations, result.residual, result.converged);
+        if (!result.converged)
+            throw ConvergenceError("contact.polonsky_keer did not reach tolerance " + std::to_string(settings.tolerance) +
+                                       " in " + std::to_string(result.iterations) + " iterations (residual " +
+                                       std::to_string(result.residual) + ")",
+                                   result.iterations, result.residual);
+    }
+
+private:
+    const Field& checked(const NodeContext& context, const std::string& name) const {
+        const Field& field = context.field(name);
+        if (field.rows() != scene_.grid.nx || field.cols() != scene_.grid.ny)
+            throw InputError(name, "field is not on the scene grid");
+        if (!field.allFinite()) throw InputError(name, "field has non-finite values");
+        return field;
+    }
+
+    // extent in x of the cells in contact, m
+    double contact_width(const Field& pressure) const {
+        int first = -1, last = -1;
+        for (int i = 0; i < scene_.grid.nx; ++i)
+            if ((pressure.row(i) > 0.0).any()) {
+                if (first < 0) first = i;
+                last = i;
+            }
+        return first < 0 ? 0.0 : (last - first + 1) * scene_.grid.dx;
+    }
+
+    Scene scene_;
+    numerics::ContactSettings settings_;
+    bool warm_start_ = true;
+    bool hardness_cap_ = false;
+    double contact_length_ = 0.0;
+    std::string height_[2], wear_[2], adhesive_wear_[2];
+    std::unique_ptr<numerics::PolonskyKeerSolver> solver_;
+    Field separation_;
+};
+
+}  // namespace
+
+TRIBOSIM_PLUGIN(PolonskyKeerContact, "polonsky_keer", "1.0.0",
                 "Elastic rough-surface normal contact: Polonsky-Keer conjugate gradient with DC-FFT, hardness cap, "
                 "line-contact compensation")
+

@@ -6,11 +6,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "../src/polonsky_keer_contact.hpp"
+#include "linked_plugin.hpp"
 #include "test_context.hpp"
 
 using namespace tribosim;
-using tribosim::contact::PolonskyKeerContact;
+using tribosim::testing::configured_plugin;
+using tribosim::testing::linked_plugin_info;
 using tribosim::testing::make_params;
 using tribosim::testing::make_scene;
 using tribosim::testing::steel;
@@ -39,13 +40,12 @@ TEST_CASE("Hertz sphere split over both bodies: pressure, scalars and fields", "
     context.fields["height.upper"] = cap_height(grid, 2.0 * radius);
     context.fields["height.lower"] = cap_height(grid, 2.0 * radius);
     context.load_value = load;
-    PolonskyKeerContact node;
-    node.configure(make_params(PolonskyKeerContact::schema(), {{"tolerance", 1e-12}, {"friction", 0.1}}), context.scene());
-    const NodeIo io = node.io();
+    auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"friction", 0.1}}, context.scene());
+    const NodeIo io = node->io();
     CHECK(std::find(io.optional_reads.begin(), io.optional_reads.end(), "height.upper") != io.optional_reads.end());
     CHECK(std::find(io.lagged_reads.begin(), io.lagged_reads.end(), "wear_depth.lower") != io.lagged_reads.end());
     CHECK(std::find(io.writes.begin(), io.writes.end(), "plastic_displacement") == io.writes.end());
-    node.run(context);
+    node->run(context);
     CHECK(context.converged);
     CHECK(context.scalar("load") == Approx(load).epsilon(1e-10));
     const double r = grid.dx / std::sqrt(2.0);
@@ -67,7 +67,7 @@ TEST_CASE("Hertz sphere split over both bodies: pressure, scalars and fields", "
 
     // a second increment at the same load warm-starts from the converged pressure
     context.increment_value = 1;
-    node.run(context);
+    node->run(context);
     CHECK(context.iterations <= 2);
 }
 
@@ -82,10 +82,8 @@ TEST_CASE("Line contact: load per contact length scaled to the mesh (Paper C eq.
     context.fields["height.upper"] = cap_height(grid, radius, true);
     const double contact_length = 3.4e-3;
     context.load_value = load_per_length * contact_length;
-    PolonskyKeerContact node;
-    node.configure(make_params(PolonskyKeerContact::schema(), {{"tolerance", 1e-12}, {"contact_length", contact_length}}),
-                   context.scene());
-    node.run(context);
+    auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"contact_length", contact_length}}, context.scene());
+    node->run(context);
     CHECK(context.converged);
     CHECK(context.scalar("load") == Approx(context.load_value).epsilon(1e-10));
     CHECK(context.scalar("load_per_length") == Approx(load_per_length).epsilon(1e-10));
@@ -101,11 +99,10 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     const Grid& grid = context.scene().grid;
     context.fields["height.upper"] = cap_height(grid, 2e-3);
     context.load_value = 0.5;
-    PolonskyKeerContact node;
-    node.configure(make_params(PolonskyKeerContact::schema(), {{"hardness_cap", true}, {"tolerance", 1e-11}}), context.scene());
-    const NodeIo io = node.io();
+    auto node = configured_plugin<ContactModel>({{"hardness_cap", true}, {"tolerance", 1e-11}}, context.scene());
+    const NodeIo io = node->io();
     CHECK(std::find(io.writes.begin(), io.writes.end(), "plastic_displacement") != io.writes.end());
-    node.run(context);
+    node->run(context);
     REQUIRE(context.converged);
     CHECK(context.scalar("max_pressure") == 0.5e9);
     CHECK(context.scalar("load") == Approx(0.5).epsilon(1e-10));
@@ -114,7 +111,7 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     CHECK(first.maxCoeff() > 0.0);
     // next increment, same load: the depressed surface now carries the load elastically
     context.begin_increment(1);
-    node.run(context);
+    node->run(context);
     REQUIRE(context.converged);
     const Field second = context.fields.at("plastic_displacement");
     CHECK((second - first).minCoeff() >= 0.0);                      // permanent: never decreases
@@ -122,29 +119,26 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     // a coupled group runs the node again in the same increment: the depression of the start of
     // the increment is the base again, so the new plastic flow is not added twice
     context.begin_coupling_iteration(1, io);
-    node.run(context);
+    node->run(context);
     REQUIRE(context.converged);
     CHECK((context.fields.at("plastic_displacement") - second).abs().maxCoeff() <= 1e-6 * first.maxCoeff());
 
     context.load_value = 1.01 * 0.5e9 * grid.area();
-    CHECK_THROWS_WITH(node.run(context), Catch::Contains("exceeds hardness x domain area"));
+    CHECK_THROWS_WITH(node->run(context), Catch::Contains("exceeds hardness x domain area"));
     // cap without any hardness
     TestContext plain(make_scene(16, 16, 1e-6, Boundary::non_periodic, steel(), steel()));
-    PolonskyKeerContact other;
-    CHECK_THROWS_AS(other.configure(make_params(PolonskyKeerContact::schema(), {{"hardness_cap", true}}), plain.scene()),
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness_cap", true}}, plain.scene()),
                     ParameterError);
 }
 
 TEST_CASE("Parameter combinations that make no sense are rejected", "[contact.polonsky_keer]") {
-    PolonskyKeerContact node;
     TestContext line(make_scene(16, 4, 1e-6, Boundary::line_contact, steel(), steel()));
-    CHECK_THROWS_AS(node.configure(make_params(PolonskyKeerContact::schema(), {{"control", std::string("approach")}}),
-                                   line.scene()),
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"control", std::string("approach")}}, line.scene()),
                     ParameterError);
     TestContext point(make_scene(16, 16, 1e-6, Boundary::non_periodic, steel(), steel()));
-    CHECK_THROWS_AS(node.configure(make_params(PolonskyKeerContact::schema(), {{"contact_length", 1e-3}}), point.scene()),
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"contact_length", 1e-3}}, point.scene()),
                     ParameterError);
-    CHECK_THROWS_AS(node.configure(make_params(PolonskyKeerContact::schema(), {{"hardness", 1e9}}), point.scene()),
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness", 1e9}}, point.scene()),
                     ParameterError);
 }
 
@@ -153,23 +147,22 @@ TEST_CASE("Lagged wear depth lowers the worn body", "[contact.polonsky_keer]") {
     const Grid& grid = context.scene().grid;
     context.fields["height.upper"] = cap_height(grid, 5e-3);
     context.load_value = 0.2;
-    PolonskyKeerContact node;
-    node.configure(make_params(PolonskyKeerContact::schema(), {{"tolerance", 1e-12}}), context.scene());
-    node.run(context);
+    auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}}, context.scene());
+    node->run(context);
     const double fresh_apex = context.fields.at("pressure")(16, 16);
     // 2 nm worn off the central cells of the upper body: less pressure there, same load
     Field wear = grid.zeros();
     wear.block(14, 14, 4, 4).setConstant(2e-9);
     context.fields["wear_depth.upper"] = wear;
     context.increment_value = 1;
-    node.run(context);
+    node->run(context);
     CHECK(context.converged);
     CHECK(context.fields.at("pressure")(16, 16) < 0.95 * fresh_apex);  // -9 % (inner ring of a 2 nm dip)
     CHECK(context.scalar("load") == Approx(0.2).epsilon(1e-10));
     // the same depth worn everywhere changes nothing
     context.fields["wear_depth.upper"] = Field::Constant(grid.nx, grid.ny, 2e-9);
     context.increment_value = 2;
-    node.run(context);
+    node->run(context);
     CHECK(context.fields.at("pressure")(16, 16) == Approx(fresh_apex).epsilon(1e-8));
 }
 
@@ -178,9 +171,8 @@ TEST_CASE("Lagged adhesive wear depth lowers the worn body like the mild wear de
     const Grid& grid = context.scene().grid;
     context.fields["height.upper"] = cap_height(grid, 5e-3);
     context.load_value = 0.2;
-    PolonskyKeerContact node;
-    node.configure(make_params(PolonskyKeerContact::schema(), {{"tolerance", 1e-12}}), context.scene());
-    const NodeIo io = node.io();
+    auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}}, context.scene());
+    const NodeIo io = node->io();
     CHECK(std::find(io.lagged_reads.begin(), io.lagged_reads.end(), "adhesive_wear_depth.upper") !=
           io.lagged_reads.end());
     Field dip = grid.zeros();
@@ -188,12 +180,12 @@ TEST_CASE("Lagged adhesive wear depth lowers the worn body like the mild wear de
     // 1 nm mild + 1 nm severe removal equals 2 nm of either
     context.fields["wear_depth.upper"] = 0.5 * dip;
     context.fields["adhesive_wear_depth.upper"] = 0.5 * dip;
-    node.run(context);
+    node->run(context);
     const Field split = context.fields.at("pressure");
     context.fields.erase("adhesive_wear_depth.upper");
     context.fields["wear_depth.upper"] = dip;
     context.increment_value = 1;
-    node.run(context);
+    node->run(context);
     CHECK((split - context.fields.at("pressure")).cwiseAbs().maxCoeff() <=
           1e-8 * context.fields.at("pressure").maxCoeff());
 }
@@ -204,10 +196,8 @@ TEST_CASE("Friction field and non-convergence are reported", "[contact.polonsky_
     context.fields["height.upper"] = cap_height(grid, 5e-3);
     context.fields["friction_coefficient"] = Field::Constant(grid.nx, grid.ny, 0.25);
     context.load_value = 0.2;
-    PolonskyKeerContact node;
-    node.configure(make_params(PolonskyKeerContact::schema(), {{"tolerance", 1e-14}, {"max_iterations", 3LL}}),
-                   context.scene());
-    CHECK_THROWS_AS(node.run(context), ConvergenceError);
+    auto node = configured_plugin<ContactModel>({{"tolerance", 1e-14}, {"max_iterations", 3LL}}, context.scene());
+    CHECK_THROWS_AS(node->run(context), ConvergenceError);
     CHECK_FALSE(context.converged);
     CHECK(context.iterations == 3);
     const Field& pressure = context.fields.at("pressure");
@@ -224,18 +214,15 @@ TEST_CASE("Both direction updates give the same Hertz pressure; only those two a
     Field pressures[2];
     int k = 0;
     for (const char* update : {"restart", "polak_ribiere"}) {
-        PolonskyKeerContact node;
-        node.configure(make_params(PolonskyKeerContact::schema(),
-                                   {{"tolerance", 1e-12}, {"direction_update", std::string(update)}}),
-                       context.scene());
-        node.run(context);
+        auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"direction_update", std::string(update)}}, context.scene());
+        node->run(context);
         REQUIRE(context.converged);
         CHECK(context.scalar("load") == Approx(load).epsilon(1e-10));
         pressures[k++] = context.fields.at("pressure");
     }
     CHECK((pressures[0] - pressures[1]).abs().maxCoeff() <= 1e-9 * pressures[0].maxCoeff());
     // the workflow checker rejects any other value (the schema's choices)
-    const ParameterSchema schema = PolonskyKeerContact::schema();
+    const ParameterSchema schema = linked_plugin_info().schema();
     const ParamSpec* spec = schema.find("direction_update");
     REQUIRE(spec != nullptr);
     CHECK(spec->choices == std::vector<std::string>{"polak_ribiere", "restart"});

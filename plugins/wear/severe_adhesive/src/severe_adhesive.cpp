@@ -1,10 +1,41 @@
-#include "severe_adhesive.hpp"
-
+// wear.severe_adhesive: where the boundary layer failed, remove the surface-connected volume
+// above yield (Paper D).
+#include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/sdk.hpp"
 
-namespace tribosim::wear {
+namespace {
+
+using namespace tribosim;
+
+class SevereAdhesiveWear final : public WearLaw {
+public:
+    static ParameterSchema schema();
+    void configure(const Params& params, const Scene& scene) override;
+    NodeIo io() const override;
+    void run(NodeContext& context) override;
+
+    // Bottom of the run of above-yield layers that starts at the surface, for one column
+    // (0 when the top layer is not above yield). `layer_bottoms` from layer_bottoms().
+    static double surface_connected_depth(const VolumeField& von_mises, int i, int j, double yield_stress,
+                                          const std::vector<double>& layer_bottoms);
+    static std::vector<double> layer_bottoms(const std::vector<double>& depths);
+
+private:
+    enum class Failure { temperature, friction };
+    Failure failure_ = Failure::temperature;
+    double yield_stress_ = 0.0;          // Pa
+    double critical_temperature_ = 0.0;  // K
+    double friction_threshold_ = 0.25;
+    std::vector<std::string> temperature_fields_;
+    std::string output_field_;
+    Grid grid_;
+    Field temperature_;
+};
 
 ParameterSchema SevereAdhesiveWear::schema() {
     return ParameterSchema()
@@ -116,7 +147,7 @@ void SevereAdhesiveWear::run(NodeContext& context) {
     context.set_scalar("removed_area_fraction", static_cast<double>(removed_cells) / grid_.size());
 }
 
-}  // namespace tribosim::wear
+}  // namespace
 
-TRIBOSIM_PLUGIN(tribosim::wear::SevereAdhesiveWear, "severe_adhesive", "1.0.0",
+TRIBOSIM_PLUGIN(SevereAdhesiveWear, "severe_adhesive", "1.0.0",
                 "removes the surface-connected volume above yield where the boundary layer failed (Paper D)")

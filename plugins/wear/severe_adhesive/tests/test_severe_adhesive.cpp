@@ -3,12 +3,11 @@
 // zone is not removed; intact spots are not worn; the removed volume is counted exactly.
 #include <catch2/catch.hpp>
 
-#include "../src/severe_adhesive.hpp"
+#include "linked_plugin.hpp"
 #include "test_context.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
-using tribosim::wear::SevereAdhesiveWear;
 
 namespace {
 
@@ -47,36 +46,50 @@ VolumeField constructed_von_mises() {
     return volume;
 }
 
-SevereAdhesiveWear configured(const Scene& scene, std::map<std::string, ParamValue> values) {
+std::unique_ptr<WearLaw> configured(const Scene& scene, std::map<std::string, ParamValue> values) {
     values.emplace("body", std::string("pin"));
-    SevereAdhesiveWear law;
-    law.configure(make_params(SevereAdhesiveWear::schema(), values), scene);
-    return law;
+    return configured_plugin<WearLaw>(values, scene);
 }
 
 }  // namespace
 
 TEST_CASE("layer bottoms are the midpoints between layer centres", "[wear.severe_adhesive]") {
-    auto bottoms = SevereAdhesiveWear::layer_bottoms({0.5e-6, 1.5e-6, 3.0e-6});
-    CHECK(bottoms[0] == Approx(1.0e-6));
-    CHECK(bottoms[1] == Approx(2.25e-6));
-    CHECK(bottoms[2] == Approx(3.75e-6));
-    CHECK_THROWS(SevereAdhesiveWear::layer_bottoms({1e-6, 1e-6}));
+    // layers centred at 0.5, 1.5, 3.0 um: bottoms 1.0, 2.25 and 3.75 um (the last one half a
+    // spacing below its centre); a column above yield down to layer k is removed to its bottom
+    Scene scene = pin_on_disk();
+    auto law = configured(scene, {{"failure", std::string("friction")}});
+    TestContext context(scene);
+    VolumeField volume;
+    volume.depths = {0.5e-6, 1.5e-6, 3.0e-6};
+    for (int k = 0; k < 3; ++k) volume.layers.push_back(Field::Constant(5, 5, 1.0e9));
+    for (int k = 0; k < 1; ++k) volume.layers[k](0, 0) = 2.5e9;
+    for (int k = 0; k < 2; ++k) volume.layers[k](1, 0) = 2.5e9;
+    for (int k = 0; k < 3; ++k) volume.layers[k](2, 0) = 2.5e9;
+    context.volumes["von_mises"] = volume;
+    context.fields["friction_coefficient"] = Field::Constant(5, 5, 0.4);
+    law->run(context);
+    const Field& depth = context.field("adhesive_wear_depth.pin");
+    CHECK(depth(0, 0) == Approx(1.0e-6));
+    CHECK(depth(1, 0) == Approx(2.25e-6));
+    CHECK(depth(2, 0) == Approx(3.75e-6));
+    context.volumes["von_mises"].depths = {1e-6, 1e-6, 2e-6};  // not increasing
+    CHECK_THROWS(law->run(context));
 }
 
 TEST_CASE("severe removal takes the surface-connected zone above yield only", "[wear.severe_adhesive]") {
     Scene scene = pin_on_disk();
     auto law = configured(scene, {{"critical_temperature", kCritical}});
-    NodeIo io = law.io();
+    NodeIo io = law->io();
     CHECK(io.reads == std::vector<std::string>{"von_mises", "temperature.pin", "temperature.disk"});
-    CHECK(io.writes == std::vector<std::string>{"adhesive_wear_depth.pin"});
+    CHECK(io.accumulates == std::vector<std::string>{"adhesive_wear_depth.pin"});
+    CHECK(io.writes.empty());
 
     TestContext context(scene);
     context.volumes["von_mises"] = constructed_von_mises();
     context.fields["temperature.pin"] = Field::Constant(5, 5, 500.0);   // failed everywhere ...
     context.fields["temperature.disk"] = Field::Constant(5, 5, 300.0);
     context.fields["temperature.pin"](2, 1) = 400.0;                    // ... except here
-    law.run(context);
+    law->run(context);
 
     const Field& depth = context.field("adhesive_wear_depth.pin");
     CHECK(depth(1, 1) == Approx(4.0 * kLayer));  // layers 0-3
@@ -96,7 +109,7 @@ TEST_CASE("severe removal takes the surface-connected zone above yield only", "[
 TEST_CASE("severe removal by the friction signal, accumulated per increment", "[wear.severe_adhesive]") {
     Scene scene = pin_on_disk();
     auto law = configured(scene, {{"failure", std::string("friction")}, {"yield_stress", 2.4e9}});
-    CHECK(law.io().reads == std::vector<std::string>{"von_mises", "friction_coefficient"});
+    CHECK(law->io().reads == std::vector<std::string>{"von_mises", "friction_coefficient"});
     TestContext context(scene);
     context.volumes["von_mises"] = constructed_von_mises();
     Field friction = Field::Constant(5, 5, 0.1);
@@ -104,17 +117,17 @@ TEST_CASE("severe removal by the friction signal, accumulated per increment", "[
     friction(1, 2) = 0.4;
     friction(0, 4) = 0.4;  // 2.2 GPa: below the 2.4 GPa yield given here
     context.fields["friction_coefficient"] = friction;
-    CHECK(law.io().accumulates == std::vector<std::string>{"adhesive_wear_depth.pin"});
+    CHECK(law->io().accumulates == std::vector<std::string>{"adhesive_wear_depth.pin"});
     context.begin_increment(0);
-    law.run(context);
+    law->run(context);
     // yield 2.4 GPa: (1,1) layers 0-2 at 2.5 GPa (layer 3 at 2.1 GPa is elastic), (1,2) layers 0-2.
     CHECK(context.field("adhesive_wear_depth.pin")(1, 1) == Approx(3.0 * kLayer));
     CHECK(context.field("adhesive_wear_depth.pin")(0, 4) == 0.0);
-    context.begin_coupling_iteration(1, law.io());  // a coupled group runs it again: counted once
-    law.run(context);
+    context.begin_coupling_iteration(1, law->io());  // a coupled group runs it again: counted once
+    law->run(context);
     CHECK(context.field("adhesive_wear_depth.pin").sum() == Approx(6.0 * kLayer));
     context.begin_increment(1);
-    law.run(context);  // next increment: a further removal on top
+    law->run(context);  // next increment: a further removal on top
     CHECK(context.field("adhesive_wear_depth.pin")(1, 1) == Approx(6.0 * kLayer));
     CHECK(context.scalar("removed_volume") == Approx(12.0 * kLayer * scene.grid.cell_area()).epsilon(1e-14));
 }
@@ -122,13 +135,6 @@ TEST_CASE("severe removal by the friction signal, accumulated per increment", "[
 TEST_CASE("severe removal needs a yield stress and a critical temperature", "[wear.severe_adhesive]") {
     Scene scene = pin_on_disk();
     scene.bodies[0].material.yield_stress = 0.0;
-    SevereAdhesiveWear law;
-    CHECK_THROWS_AS(law.configure(make_params(SevereAdhesiveWear::schema(),
-                                              {{"body", std::string("pin")}, {"critical_temperature", kCritical}}),
-                                  scene),
-                    ParameterError);
-    CHECK_THROWS_AS(law.configure(make_params(SevereAdhesiveWear::schema(),
-                                              {{"body", std::string("pin")}, {"yield_stress", kYield}}),
-                                  scene),
-                    ParameterError);
+    CHECK_THROWS_AS(configured(scene, {{"critical_temperature", kCritical}}), ParameterError);
+    CHECK_THROWS_AS(configured(scene, {{"yield_stress", kYield}}), ParameterError);
 }
