@@ -51,8 +51,9 @@ public:
     static constexpr std::string_view kind_name = "friction";
 };
 
-// wear: reads pressure (strains, temperatures) and the sliding increment; adds to
-// wear_depth.<body> (lagged-read by contact in the next increment).
+// wear: reads pressure (strains, temperatures) and the sliding increment; accumulates
+// wear_depth.<body> (NodeIo::accumulates: add this increment's depth to output(); lagged-read by
+// contact, which sees the value at the start of the increment).
 class WearLaw : public ProcessNode {
 public:
     ~WearLaw() override;
