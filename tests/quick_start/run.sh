@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Requirements (docs/plugins.md): the quick-start wear law, taken from the docs' code block and
 # built out of tree, counts each increment once inside a coupled group (depth = k p dS n); a
-# lagged read sees the start-of-increment state, so wear.archard inside a coupled group with the
+# second accumulator of the same depth adds its own increments; a lagged read sees the
+# start-of-increment state, so wear.archard inside a coupled group with the
 # contact wears as outside it; wear.archard with a wear_coefficient.constant node equals
 # wear.archard with the same constant coefficient.
 set -euo pipefail
@@ -40,6 +41,13 @@ depth=$(scalar "$work/quick_start/summary.json" wear.max_wear_depth)
 check "quick-start wear depth equals k p dS n (no double counting in the coupled group)" \
       "abs($depth - 5e-8) <= 1e-12 * 5e-8"
 grep -q '"status": "ok"' "$work/quick_start/summary.json" || { echo "quick-start run not ok"; exit 1; }
+
+# a second accumulator of the same depth, run after the group: both increments count once each
+"$tribosim" run "$source_dir/tests/quick_start/quick_start.json" --quiet --out "$work/two_accumulators" \
+    --set 'nodes.second={"plugin": "wear.archard", "params": {"coefficient": 1e-15, "body": "pin"}}' \
+    --set 'outputs.scalars=["wear.*", "second.*"]'
+depth=$(scalar "$work/two_accumulators/summary.json" second.max_wear_depth)
+check "two accumulators of one depth: 2 k p dS n" "abs($depth - 1e-7) <= 1e-12 * 1e-7"
 
 # 2. archard inside a coupled group with the contact wears as outside it
 group=$source_dir/tests/quick_start/archard_group.json
