@@ -45,16 +45,13 @@ add_test(NAME integration COMMAND integration_tests)
 set_tests_properties(integration PROPERTIES LABELS "integration")
 
 # Every plugin README's parameter table against `tribosim plugins --markdown`; needs every plugin.
-file(GLOB readme_plugin_lists CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/*/CMakeLists.txt)
-set(readme_plugin_targets)
-foreach(plugin_list IN LISTS readme_plugin_lists)
-  get_filename_component(plugin_dir ${plugin_list} DIRECTORY)
-  get_filename_component(plugin_name ${plugin_dir} NAME)
-  get_filename_component(kind_dir ${plugin_dir} DIRECTORY)
-  get_filename_component(plugin_kind ${kind_dir} NAME)
-  list(APPEND readme_plugin_targets ${plugin_kind}_${plugin_name})
-endforeach()
 add_executable(plugin_readme_tests kernel/test_plugin_readmes.cpp)
 target_link_libraries(plugin_readme_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
-add_dependencies(plugin_readme_tests tribosim ${readme_plugin_targets})
+add_dependencies(plugin_readme_tests tribosim tribosim_plugins)
 add_test(NAME plugin_readmes COMMAND plugin_readme_tests)
+
+# The quick-start wear law of docs/plugins.md, built out of tree and run in a coupled group;
+# lagged reads and accumulated wear inside and outside a coupled group.
+add_test(NAME quick_start_wear_law
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_start/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(quick_start_wear_law PROPERTIES LABELS "install")

@@ -49,7 +49,8 @@ std::string Model::dot() const {
 namespace {
 
 bool is_service_kind(const std::string& kind) {
-    return kind == "hardness_profile" || kind == "growth" || kind == "layer_material";
+    return kind == "hardness_profile" || kind == "growth" || kind == "layer_material" ||
+           kind == "wear_coefficient";
 }
 
 // Checks one parameter value against its spec; returns the typed value or records an error.
@@ -259,6 +260,13 @@ std::unique_ptr<Model> build_model(Workflow workflow, PluginRegistry& registry,
             else model->producer[quantity] = node.spec.id;
         }
         for (const auto& quantity : node.io.adds) model->adders[quantity].push_back(node.spec.id);
+        for (const auto& quantity : node.io.accumulates) {  // several accumulators, like adders
+            for (const auto& other : model->nodes)
+                if (other.process && std::count(other.io.adds.begin(), other.io.adds.end(), quantity) != 0)
+                    diagnostics.error("nodes." + node.spec.id, "accumulates '" + quantity + "', to which node '" +
+                                                                   other.spec.id + "' adds per pass");
+            model->adders[quantity].push_back(node.spec.id);
+        }
     }
     for (const auto& [quantity, list] : model->adders)
         if (auto it = model->producer.find(quantity); it != model->producer.end())

@@ -1,10 +1,41 @@
-#include "severe_adhesive.hpp"
-
+// wear.severe_adhesive: where the boundary layer failed, remove the surface-connected volume
+// above yield (Paper D).
+#include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/sdk.hpp"
 
-namespace tribosim::wear {
+namespace {
+
+using namespace tribosim;
+
+class SevereAdhesiveWear final : public WearLaw {
+public:
+    static ParameterSchema schema();
+    void configure(const Params& params, const Scene& scene) override;
+    NodeIo io() const override;
+    void run(NodeContext& context) override;
+
+    // Bottom of the run of above-yield layers that starts at the surface, for one column
+    // (0 when the top layer is not above yield). `layer_bottoms` from layer_bottoms().
+    static double surface_connected_depth(const VolumeField& von_mises, int i, int j, double yield_stress,
+                                          const std::vector<double>& layer_bottoms);
+    static std::vector<double> layer_bottoms(const std::vector<double>& depths);
+
+private:
+    enum class Failure { temperature, friction };
+    Failure failure_ = Failure::temperature;
+    double yield_stress_ = 0.0;          // Pa
+    double critical_temperature_ = 0.0;  // K
+    double friction_threshold_ = 0.25;
+    std::vector<std::string> temperature_fields_;
+    std::string output_field_;
+    Grid grid_;
+    Field temperature_;
+};
 
 ParameterSchema SevereAdhesiveWear::schema() {
     return ParameterSchema()
@@ -41,20 +72,14 @@ void SevereAdhesiveWear::configure(const Params& params, const Scene& scene) {
                                                             "temperature_body");
     output_field_ = "adhesive_wear_depth." + scene.bodies[worn].name;
     grid_ = scene.grid;
-    depth_at_start_ = grid_.zeros();
-    current_increment_ = -1;
-    volume_at_start_ = 0.0;
-    last_volume_increment_ = 0.0;
 }
 
 NodeIo SevereAdhesiveWear::io() const {
-    NodeIo io;
-    io.reads = {"von_mises"};
+    NodeIo io{.reads = {"von_mises"}, .accumulates = {output_field_}};
     if (failure_ == Failure::temperature)
         io.reads.insert(io.reads.end(), temperature_fields_.begin(), temperature_fields_.end());
     else
         io.reads.push_back("friction_coefficient");
-    io.writes = {output_field_};
     return io;
 }
 
@@ -104,19 +129,7 @@ void SevereAdhesiveWear::run(NodeContext& context) {
         failure_limit = friction_threshold_;
     }
 
-    const int increment = context.increment();
-    if (increment != current_increment_) {
-        // A new increment starts from the depth removed so far; increment 0 (a new run) from none.
-        if (increment == 0)
-            depth_at_start_.setZero();
-        else
-            depth_at_start_ = context.output(output_field_);
-        volume_at_start_ = increment == 0 ? 0.0 : volume_at_start_ + last_volume_increment_;
-        current_increment_ = increment;
-    }
-
-    Field& depth = context.output(output_field_);
-    depth = depth_at_start_;
+    Field& depth = context.output(output_field_);  // the depth at the start of the increment
     double removed_sum = 0.0;
     std::size_t removed_cells = 0;
     for (int i = 0; i < grid_.nx; ++i)
@@ -128,14 +141,13 @@ void SevereAdhesiveWear::run(NodeContext& context) {
             removed_sum += removed;
             ++removed_cells;
         }
-    last_volume_increment_ = removed_sum * grid_.cell_area();
-
-    context.set_scalar("removed_volume", volume_at_start_ + last_volume_increment_);
+    context.set_scalar("removed_volume",
+                       context.scalar_at_increment_start("removed_volume") + removed_sum * grid_.cell_area());
     context.set_scalar("max_removed_depth", depth.maxCoeff());
     context.set_scalar("removed_area_fraction", static_cast<double>(removed_cells) / grid_.size());
 }
 
-}  // namespace tribosim::wear
+}  // namespace
 
-TRIBOSIM_PLUGIN(tribosim::wear::SevereAdhesiveWear, "severe_adhesive", "1.0.0",
+TRIBOSIM_PLUGIN(SevereAdhesiveWear, "severe_adhesive", "1.0.0",
                 "removes the surface-connected volume above yield where the boundary layer failed (Paper D)")
