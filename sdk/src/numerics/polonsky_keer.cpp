@@ -95,6 +95,97 @@ struct GapSums {
     }
 };
 
+
+// r_old at a node (0 without Polak-Ribiere)
+inline double previous_at(const float* r_old, std::size_t c) {
+    return r_old != nullptr ? static_cast<double>(r_old[c]) : 0.0;
+}
+
+// The free-set gap of one iteration: its mean (B-6; for load control the estimate of the
+// approach) and the conjugate gradient products (B-7).
+struct FreeSetGap {
+    double gap_mean = 0.0;
+    double G = 0.0;            // g . g, or g . z when preconditioned
+    double G_cross = 0.0;      // z . r_old over the free set, for Polak-Ribiere
+    double gap_squares = 0.0;  // g . g when preconditioned (G before preconditioning)
+    bool use_z = false;        // the direction follows z = M * g
+    double z_mean = 0.0;       // free-set mean of z (load control)
+};
+
+// What the direction pass gathers so that the step needs no other pass: the free-set sums of
+// the step (B-10 ... B-13), the overlapping nodes that will enter (B-16), the free nodes that
+// may reach p = 0 (listed) and the smallest step at which a free node would reach H.
+struct DirectionSums {
+    double gap_direction = 0.0;  // g . t
+    double direction_sum = 0.0;  // sum of t
+    double free_pressure_sum = 0.0;
+    double overlap_sum = 0.0;  // of -g over p = 0, g < 0
+    double overlap_max = 0.0;
+    long overlapping = 0;
+    bool any_capped_before = false;
+    double clip_window = 0.0;  // a step below it brings at most the listed nodes to p = 0
+    std::size_t candidate_count = 0;
+    double cap_step = std::numeric_limits<double>::infinity();  // min (H - p) / -t over t < 0
+};
+
+// The step of one iteration (B-13), with r = K * t (B-10) still in the transform buffer.
+struct StepLength {
+    Step step;
+    bool degenerate = false;  // conjugacy lost to rounding: no step now, steepest descent next
+    const double* response = nullptr;
+    Eigen::Index response_stride = 0;
+};
+
+// The trial pressures of one step summed over the grid, and the set changes (B-15 ... B-17).
+struct TrialSums {
+    double free_sum = 0.0;
+    long capped = 0;
+    long entered = 0;
+    bool corrected = false;  // some trial pressure differs from p - tau t
+};
+
+// Load-balance factors of the free and the capped nodes (B-18, B-19).
+struct LoadScale {
+    double free = 1.0;
+    double capped = 1.0;
+};
+
+// The new pressure of a node: trial pressure, load balance and cap (B-15 ... B-19), with the
+// sums of the stopping rule (B-20) taken in the same pass.
+struct NewPressure {
+    const double* h;
+    const double* u;
+    const double* t;
+    double* p;
+    double gap_mean;
+    Step step;
+    LoadScale scale;
+    double change = 0.0;
+    double pressure_sum = 0.0;
+    bool clipped_late = false;  // a load-balanced pressure above H
+
+    double operator()(std::size_t c) {
+        const double H = step.hardness;
+        const double g = h[c] + u[c] - gap_mean;
+        const double trial = trial_value(p[c], t[c], g, is_free(p[c], H), step);
+        double value = trial < H ? scale.free * trial : scale.capped * H;
+        if (value > H) {
+            value = H;
+            clipped_late = true;
+        }
+        change += std::abs(value - p[c]);
+        pressure_sum += value;
+        p[c] = value;
+        return value;
+    }
+};
+
+// The sums of the stopping rule (B-20) over the new pressure.
+struct PressureChange {
+    double change = 0.0;        // sum |p - p_old|
+    double pressure_sum = 0.0;  // sum p
+};
+
 }  // namespace
 
 PolonskyKeerSolver::PolonskyKeerSolver(const Grid& grid, const ElasticPair& materials)
@@ -194,468 +285,573 @@ ContactResult PolonskyKeerSolver::solve(const Field& separation, const ContactSe
     return total;
 }
 
-ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const ContactSettings& settings, bool warm,
-                                               Field& pressure) {
-    const Grid& grid = grid_;
-    const int nx = grid.nx, ny = grid.ny;
-    const std::size_t n = grid.size();
-    const double cell_area = grid.cell_area();
-    const bool load_control = settings.control == ContactControl::load;
-    const double H = settings.hardness;
-    const double* h = separation.data();
-    double* p = pressure.data();
-    double* u = displacement_.data();
-    const bool preconditioned = settings.preconditioned;
-    if (preconditioned && preconditioner_.empty()) {
-        // M = E* |k| / 2, the inverse of the Boussinesq spectrum 2 / (E* |k|); the lowest
-        // frequency of the padded grid stands in for k = 0 (the mean is removed anyway)
-        const double smallest_k = 2.0 * std::numbers::pi /
-                                  std::max(convolution_.padded_nx() * grid_.dx, convolution_.padded_ny() * grid_.dy);
-        const double modulus = composite_modulus_;
-        preconditioner_ = convolution_.spectrum_from_frequency([modulus, smallest_k](double kx, double ky) {
-            return std::complex<double>(0.5 * modulus * std::max(std::hypot(kx, ky), smallest_k), 0.0);
-        });
-    }
-    double* t = direction_.data();
-    const bool polak_ribiere = settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere;
-    if (polak_ribiere && previous_residual_.size() != n) previous_residual_.assign(n, 0.0f);
-    float* r_old = polak_ribiere ? previous_residual_.data() : nullptr;
-    auto previous_at = [r_old](std::size_t c) { return r_old != nullptr ? static_cast<double>(r_old[c]) : 0.0; };
+
+// The state the normal-contact iteration carries from one step to the next, and its steps
+// (B-1 ... B-20). Each step makes at most one pass over the grid, fusing what the next step
+// needs into it; nothing is allocated once the iteration runs.
+struct PolonskyKeerSolver::NormalIteration {
+    NormalIteration(PolonskyKeerSolver& solver, const Field& separation, const ContactSettings& settings,
+                    Field& pressure);
+
+    // initial pressure; true when that is the solution (no contact)
+    bool initial_pressure(bool warm);
+    bool initial_load_pressure();
+    bool initial_interference_pressure();
+    void no_contact(double approach);
+    // the free-set sums of the first iteration
+    void first_free_set_sums();
+    GapSums free_set_sums(double reference) const;
+    // one conjugate gradient iteration; false when the iteration ends
+    bool iterate(int iteration);
+    FreeSetGap free_set_gap() const;
+    void precondition(FreeSetGap& gap);
+    double direction_factor(const FreeSetGap& gap);
+    DirectionSums direction(const FreeSetGap& gap, double factor);
+    StepLength step_length(const FreeSetGap& gap, const DirectionSums& directions);
+    TrialSums trial_sums(const FreeSetGap& gap, const DirectionSums& directions, const Step& step) const;
+    LoadScale load_balance(const TrialSums& trial) const;
+    PressureChange update_incrementally(double gap_mean, const StepLength& length, const LoadScale& scale);
+    PressureChange update_by_convolution(double gap_mean, const Step& step, const LoadScale& scale);
+    bool converged(int iteration, const PressureChange& update, bool degenerate);
+    // exact displacement of the final pressure, approach and counts
+    void finish();
+    double final_approach() const;
+
+    // u = K * p is recomputed at least this often (rounding drift of the incremental update)
+    static constexpr int refresh_interval = 50;
+    // free nodes within this many previous steps of p = 0 are listed in the direction pass
+    static constexpr double clip_window_factor = 4.0;
+    // preconditioned under the cap: iterations without a better residual before the plain
+    // iteration takes over (docs/performance.md, fifth series)
+    static constexpr int stall_iterations = 10;
+
+    PolonskyKeerSolver& solver;
+    const ContactSettings& settings;
+    Field& pressure;
+    const int nx, ny;
+    const std::size_t n;
+    const bool load_control;
+    const double hardness;
+    const bool finite_hardness;
+    const bool preconditioned;
+    const bool polak_ribiere;
+    const double* h;
+    double* p;
+    double* u;
+    double* t;
+    float* r_old = nullptr;  // free-set gap of the last iteration (Polak-Ribiere only)
     ContactResult result;
-    result.coupling_iterations = 1;
-
-    // ---- initial pressure
-    const double target = load_control ? settings.load / cell_area : 0.0;  // sum of p
-    double alpha = load_control ? 0.0 : settings.approach;
-    const double min_separation = separation.minCoeff();
-    bool have_guess = warm && pressure.allFinite() && pressure.maxCoeff() > 0.0;
-    if (have_guess) {
-        for (std::size_t c = 0; c < n; ++c) p[c] = std::clamp(p[c], 0.0, H);
-    }
-    if (load_control) {
-        if (target == 0.0) {
-            pressure.setZero();
-            displacement_.setZero();
-            approach_ = min_separation;
-            result.converged = true;
-            result.approach = approach_;
-            return result;
-        }
-        if (!have_guess) pressure.setConstant(target / static_cast<double>(n));
-        // scale to the load, free nodes only when capped nodes leave room
-        double free_sum = 0.0;
-        long capped = 0;
-        for (std::size_t c = 0; c < n; ++c) {
-            if (p[c] >= H) ++capped;
-            else free_sum += p[c];
-        }
-        const double room = target - (capped > 0 ? H * capped : 0.0);
-        if (room > 0.0 && free_sum > 0.0) {
-            const double s = room / free_sum;
-            for (std::size_t c = 0; c < n; ++c)
-                if (p[c] < H) p[c] = std::min(H, s * p[c]);
-        } else {
-            const double s = target / (free_sum + (capped > 0 ? H * capped : 0.0));
-            for (std::size_t c = 0; c < n; ++c) p[c] *= s;
-        }
-        full_displacement(pressure);
-        result.convolutions = 1;
-    } else {
-        if (alpha <= min_separation) {  // no interference: no contact
-            pressure.setZero();
-            displacement_.setZero();
-            approach_ = alpha;
-            result.converged = true;
-            result.approach = alpha;
-            return result;
-        }
-        if (!have_guess) {
-            // interference over the self compliance, then the least-squares factor that best
-            // closes the interference with that shape
-            for (std::size_t c = 0; c < n; ++c) p[c] = std::max(0.0, alpha - h[c]) / self_compliance_;
-            full_displacement(pressure);
-            double numerator = 0.0, denominator = 0.0;
-            for (std::size_t c = 0; c < n; ++c)
-                if (p[c] > 0.0) {
-                    numerator += (alpha - h[c]) * u[c];
-                    denominator += u[c] * u[c];
-                }
-            const double s = denominator > 0.0 ? numerator / denominator : 1.0;
-            for (std::size_t c = 0; c < n; ++c) p[c] = std::min(H, s * p[c]);
-            result.convolutions = 1;
-        }
-        full_displacement(pressure);
-        ++result.convolutions;
-    }
-
-    // ---- sums over the free set for the first iteration
-    auto gap_sums = [&](double reference) {
-        GapSums sums;
-        for (std::size_t c = 0; c < n; ++c)
-            if (p[c] > 0.0 && p[c] < H) sums.add(h[c] + u[c] - reference, previous_at(c));
-        return sums;
-    };
-    double reference = load_control ? 0.0 : alpha;
-    if (load_control) {
-        const GapSums first = gap_sums(0.0);
-        reference = first.free > 0 ? first.sum / first.free : min_separation;
-    }
-    GapSums sums = gap_sums(reference);
-
+    const double target;  // sum of p (load control)
+    double alpha;         // rigid approach
+    const double min_separation;
+    bool have_guess = false;
+    double reference = 0.0;  // the shift of the free-set sums
+    GapSums sums;            // over the free set, for the next iteration
     bool reset_direction = true;  // delta = 0: steepest descent step
     double G_old = 0.0;
-    const int refresh_interval = 50;  // recompute u = K * p at least this often (rounding drift)
     int since_refresh = 0;
-    double tau_previous = 1.0 / self_compliance_;
-    // Pa/m: the pressure per unit gap a node re-entering from a bound gets (B-16). It is the CG
-    // step of the plain iteration; preconditioned, the step acts on z ~ M g, so it is converted
-    // with the free-set ratio (g . z) / (g . g) (a step in the wrong units left capped nodes
-    // that should leave the cap almost in place, and the step-size criterion then stopped the
-    // iteration on a wrong capped set).
-    double gap_step = 1.0 / self_compliance_;
-    const bool finite_hardness = std::isfinite(H);
-    const double clip_window_factor = 4.0;
-
-    // Preconditioned under the cap: a residual that has not improved for this many iterations
-    // hands over to the plain iteration (seen when nearly the whole domain is capped and the
-    // free set is a few nodes; the plain iteration then converges, the preconditioned one
-    // thrashes between capped and free nodes).
-    const int stall_iterations = 10;
+    double tau_previous;
+    // Pa/m: the pressure per unit gap a node re-entering from a bound gets (B-16); the CG step
+    // of the plain iteration, converted to gap units when preconditioned
+    double gap_step;
     double best_residual = std::numeric_limits<double>::infinity();
     int best_iteration = 0;
     bool stalled = false;
     bool collapsed = false;
-    for (int iteration = 1; iteration <= settings.max_iterations; ++iteration) {
-        result.iterations = iteration;
-        // mean gap of the free set (B-6; for load control it estimates the approach) and G (B-7)
-        double gap_mean = reference;
-        double G = 0.0;
-        double G_cross = 0.0;  // z . r_old over the free set, for Polak-Ribiere
-        double gap_squares = 0.0;  // g . g over the free set (G before preconditioning)
-        if (sums.free > 0) {
-            if (load_control) {
-                const double shift = sums.sum / sums.free;
-                gap_mean = reference + shift;
-                G = std::max(0.0, sums.sum_squares - sums.sum * shift);
-                G_cross = sums.cross - shift * sums.previous_sum;
-            } else {
-                G = sums.sum_squares;
-                G_cross = sums.cross;
-            }
-        }
-        // preconditioned: z = M * g on the free set (mean-free for load control), G = g . z.
-        // z stays in the transform buffer, whose nx-by-ny block input() keeps: the direction pass
-        // below reads it cell by cell before writing the direction there.
-        bool use_z = false;
-        double z_mean = 0.0;
-        if (preconditioned && sums.free > 0) {
-            {
-                auto in = convolution_.input();
-                double* buffer = in.data();
-                const Eigen::Index stride = in.outerStride();
-                for (int i = 0; i < nx; ++i) {
-                    double* row = buffer + i * stride;
-                    const std::size_t base = static_cast<std::size_t>(i) * ny;
-                    for (int j = 0; j < ny; ++j) {
-                        const std::size_t c = base + j;
-                        row[j] = (p[c] > 0.0 && p[c] < H) ? h[c] + u[c] - gap_mean : 0.0;
-                    }
-                }
-            }
-            auto smoothed = convolution_.transform(preconditioner_);
-            ++result.convolutions;
-            const Eigen::Index stride = smoothed.outerStride();
-            double z_sum = 0.0, gz = 0.0, g_sum = 0.0, z_previous = 0.0, previous_sum = 0.0;
-            for (int i = 0; i < nx; ++i) {
-                const double* row = smoothed.data() + i * stride;
-                const std::size_t base = static_cast<std::size_t>(i) * ny;
-                for (int j = 0; j < ny; ++j) {
-                    const std::size_t c = base + j;
-                    if (p[c] > 0.0 && p[c] < H) {
-                        const double g = h[c] + u[c] - gap_mean;
-                        z_sum += row[j];
-                        gz += g * row[j];
-                        g_sum += g;
-                        const double previous = previous_at(c);
-                        z_previous += row[j] * previous;
-                        previous_sum += previous;
-                    }
-                }
-            }
-            z_mean = load_control ? z_sum / sums.free : 0.0;
-            gap_squares = G;
-            G = std::max(0.0, gz - z_mean * g_sum);
-            G_cross = z_previous - z_mean * previous_sum;
-            use_z = true;
-        }
-        // B-8 (Fletcher-Reeves, restarted after set changes), or Polak-Ribiere with its own
-        // restart at a negative factor
-        double direction_factor = 0.0;
-        if (!reset_direction && G_old > 0.0)
-            direction_factor = polak_ribiere ? std::max(0.0, (G - G_cross) / G_old) : G / G_old;
-        G_old = G;
+};
 
-        // conjugate direction (B-8, B-9), written to the transform buffer at the same time, and
-        // what the step needs to know without another pass: the free-set pressure sum, the
-        // overlapping nodes that will enter (B-16), the free nodes that may reach p = 0 and the
-        // smallest step at which a free node would reach H
-        double gap_direction = 0.0, direction_sum = 0.0, free_pressure_sum = 0.0;
-        double overlap_sum = 0.0, overlap_max = 0.0;  // of -g over p = 0, g < 0
-        long overlapping = 0;
-        bool any_capped_before = false;
-        // free nodes that a step below `clip_window` can bring to p = 0 (p - tau t <= 0), listed
-        // so that the step's pressure sum needs no pass when they are few; a longer step means
-        // a pass
-        const double clip_window = clip_window_factor * tau_previous;
-        std::uint32_t* candidates = leaving_candidates_.data();
-        const std::size_t capacity = leaving_candidates_.size();
-        std::size_t candidate_count = 0;
-        double cap_step = std::numeric_limits<double>::infinity();  // min (H - p) / -t over t < 0
-        {
-            auto in = convolution_.input();
-            double* buffer = in.data();
-            const Eigen::Index stride = in.outerStride();
-            for (int i = 0; i < nx; ++i) {
-                double* row = buffer + i * stride;
-                const std::size_t base = static_cast<std::size_t>(i) * ny;
-                for (int j = 0; j < ny; ++j) {
-                    const std::size_t c = base + j;
-                    const double pc = p[c];
-                    const double g = h[c] + u[c] - gap_mean;
-                    double value = 0.0;
-                    if (pc > 0.0 && pc < H) {
-                        value = (use_z ? row[j] - z_mean : g) + direction_factor * t[c];
-                        gap_direction += g * value;
-                        direction_sum += value;
-                        free_pressure_sum += pc;
-                        if (value > 0.0) {
-                            if (pc < clip_window * value) {
-                                if (candidate_count < capacity) candidates[candidate_count] = static_cast<std::uint32_t>(c);
-                                ++candidate_count;
-                            }
-                        } else if (value < 0.0 && finite_hardness) {
-                            cap_step = std::min(cap_step, (H - pc) / -value);
-                        }
-                    } else if (pc <= 0.0) {
-                        if (g < 0.0) {
-                            ++overlapping;
-                            overlap_sum -= g;
-                            overlap_max = std::max(overlap_max, -g);
-                        }
-                    } else {
-                        any_capped_before = true;
-                    }
-                    t[c] = value;
-                    row[j] = value;
-                    if (r_old != nullptr) r_old[c] = static_cast<float>((pc > 0.0 && pc < H) ? g : 0.0);
-                }
+PolonskyKeerSolver::NormalIteration::NormalIteration(PolonskyKeerSolver& solver, const Field& separation,
+                                                     const ContactSettings& settings, Field& pressure)
+    : solver(solver),
+      settings(settings),
+      pressure(pressure),
+      nx(solver.grid_.nx),
+      ny(solver.grid_.ny),
+      n(solver.grid_.size()),
+      load_control(settings.control == ContactControl::load),
+      hardness(settings.hardness),
+      finite_hardness(std::isfinite(settings.hardness)),
+      preconditioned(settings.preconditioned),
+      polak_ribiere(settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere),
+      h(separation.data()),
+      p(pressure.data()),
+      u(solver.displacement_.data()),
+      t(solver.direction_.data()),
+      target(load_control ? settings.load / solver.grid_.cell_area() : 0.0),
+      alpha(load_control ? 0.0 : settings.approach),
+      min_separation(separation.minCoeff()),
+      tau_previous(1.0 / solver.self_compliance_),
+      gap_step(1.0 / solver.self_compliance_) {
+    if (polak_ribiere) {
+        if (solver.previous_residual_.size() != n) solver.previous_residual_.assign(n, 0.0f);
+        r_old = solver.previous_residual_.data();
+    }
+    result.coupling_iterations = 1;
+}
+
+bool PolonskyKeerSolver::NormalIteration::initial_pressure(bool warm) {
+    const double H = hardness;
+    have_guess = warm && pressure.allFinite() && pressure.maxCoeff() > 0.0;
+    if (have_guess) {
+        for (std::size_t c = 0; c < n; ++c) p[c] = std::clamp(p[c], 0.0, H);
+    }
+    return load_control ? initial_load_pressure() : initial_interference_pressure();
+}
+
+void PolonskyKeerSolver::NormalIteration::no_contact(double approach) {
+    pressure.setZero();
+    solver.displacement_.setZero();
+    solver.approach_ = approach;
+    result.converged = true;
+    result.approach = approach;
+}
+
+// uniform (or the guess), scaled to the load; the free nodes only when capped nodes leave room
+bool PolonskyKeerSolver::NormalIteration::initial_load_pressure() {
+    const double H = hardness;
+    if (target == 0.0) {
+        no_contact(min_separation);
+        return true;
+    }
+    if (!have_guess) pressure.setConstant(target / static_cast<double>(n));
+    double free_sum = 0.0;
+    long capped = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+        if (p[c] >= H) ++capped;
+        else free_sum += p[c];
+    }
+    const double room = target - (capped > 0 ? H * capped : 0.0);
+    if (room > 0.0 && free_sum > 0.0) {
+        const double s = room / free_sum;
+        for (std::size_t c = 0; c < n; ++c)
+            if (p[c] < H) p[c] = std::min(H, s * p[c]);
+    } else {
+        const double s = target / (free_sum + (capped > 0 ? H * capped : 0.0));
+        for (std::size_t c = 0; c < n; ++c) p[c] *= s;
+    }
+    solver.full_displacement(pressure);
+    result.convolutions = 1;
+    return false;
+}
+
+// the interference over the self compliance, then the least-squares factor that best closes
+// the interference with that shape (or the guess)
+bool PolonskyKeerSolver::NormalIteration::initial_interference_pressure() {
+    const double H = hardness;
+    if (alpha <= min_separation) {  // no interference: no contact
+        no_contact(alpha);
+        return true;
+    }
+    if (!have_guess) {
+        for (std::size_t c = 0; c < n; ++c) p[c] = std::max(0.0, alpha - h[c]) / solver.self_compliance_;
+        solver.full_displacement(pressure);
+        double numerator = 0.0, denominator = 0.0;
+        for (std::size_t c = 0; c < n; ++c)
+            if (p[c] > 0.0) {
+                numerator += (alpha - h[c]) * u[c];
+                denominator += u[c] * u[c];
             }
+        const double s = denominator > 0.0 ? numerator / denominator : 1.0;
+        for (std::size_t c = 0; c < n; ++c) p[c] = std::min(H, s * p[c]);
+        result.convolutions = 1;
+    }
+    solver.full_displacement(pressure);
+    ++result.convolutions;
+    return false;
+}
+
+// sums over the free set of g - reference; for load control the reference is first the mean
+// gap of the free set (shifted sums keep G accurate near convergence)
+void PolonskyKeerSolver::NormalIteration::first_free_set_sums() {
+    reference = load_control ? 0.0 : alpha;
+    if (load_control) {
+        const GapSums first = free_set_sums(0.0);
+        reference = first.free > 0 ? first.sum / first.free : min_separation;
+    }
+    sums = free_set_sums(reference);
+}
+
+GapSums PolonskyKeerSolver::NormalIteration::free_set_sums(double shift) const {
+    const double H = hardness;
+    GapSums free;
+    for (std::size_t c = 0; c < n; ++c)
+        if (p[c] > 0.0 && p[c] < H) free.add(h[c] + u[c] - shift, previous_at(r_old, c));
+    return free;
+}
+
+bool PolonskyKeerSolver::NormalIteration::iterate(int iteration) {
+    result.iterations = iteration;
+    FreeSetGap gap = free_set_gap();
+    if (preconditioned && sums.free > 0) precondition(gap);
+    const double factor = direction_factor(gap);
+    const DirectionSums directions = direction(gap, factor);
+    const StepLength length = step_length(gap, directions);
+    const TrialSums trial = trial_sums(gap, directions, length.step);
+    // delta = 0 when nodes entered the contact (B-16); Polak-Ribiere carries on
+    reset_direction = (!polak_ribiere && trial.entered > 0) || length.degenerate;
+    const LoadScale scale = load_balance(trial);
+    // the displacement follows from r = K * t unless the set changed or u is due for a refresh
+    const bool incremental =
+        !trial.corrected && trial.capped == 0 && !directions.any_capped_before && since_refresh < refresh_interval;
+    const PressureChange update = incremental ? update_incrementally(gap.gap_mean, length, scale)
+                                           : update_by_convolution(gap.gap_mean, length.step, scale);
+    return !converged(iteration, update, length.degenerate);
+}
+
+// mean gap of the free set (B-6) and G (B-7) from the sums of the last pass
+FreeSetGap PolonskyKeerSolver::NormalIteration::free_set_gap() const {
+    FreeSetGap gap;
+    gap.gap_mean = reference;
+    if (sums.free > 0) {
+        if (load_control) {
+            const double shift = sums.sum / sums.free;
+            gap.gap_mean = reference + shift;
+            gap.G = std::max(0.0, sums.sum_squares - sums.sum * shift);
+            gap.G_cross = sums.cross - shift * sums.previous_sum;
+        } else {
+            gap.G = sums.sum_squares;
+            gap.G_cross = sums.cross;
         }
-        // r = K * t (B-10), its mean over the free set (B-11, B-12) and the step (B-13)
-        auto response = convolution_.transform(normal_kernel_);
-        ++result.convolutions;
-        const double* r = response.data();
-        const Eigen::Index r_stride = response.outerStride();
-        double response_sum = 0.0, response_direction = 0.0;
+    }
+    return gap;
+}
+
+// z = M * g on the free set (mean-free for load control), G = g . z. z stays in the transform
+// buffer, whose nx-by-ny block input() keeps: the direction pass reads it cell by cell before
+// writing the direction there.
+void PolonskyKeerSolver::NormalIteration::precondition(FreeSetGap& gap) {
+    const double H = hardness, gap_mean = gap.gap_mean;
+    Convolution& convolution = solver.convolution_;
+    {
+        auto in = convolution.input();
+        double* buffer = in.data();
+        const Eigen::Index stride = in.outerStride();
         for (int i = 0; i < nx; ++i) {
-            const double* row = r + i * r_stride;
+            double* row = buffer + i * stride;
             const std::size_t base = static_cast<std::size_t>(i) * ny;
             for (int j = 0; j < ny; ++j) {
                 const std::size_t c = base + j;
-                // t = 0 off the free set
-                response_sum += static_cast<double>(is_free(p[c], H)) * row[j];
-                response_direction += row[j] * t[c];
+                row[j] = (p[c] > 0.0 && p[c] < H) ? h[c] + u[c] - gap_mean : 0.0;
             }
-        }
-        const double response_mean = (load_control && sums.free > 0) ? response_sum / sums.free : 0.0;
-        const double denominator = response_direction - response_mean * direction_sum;
-        Step step;
-        step.hardness = H;
-        bool degenerate = false;
-        if (denominator > 0.0 && gap_direction > 0.0 && std::isfinite(gap_direction / denominator)) {
-            step.tau_cg = gap_direction / denominator;
-            tau_previous = step.tau_cg;
-            gap_step = use_z ? (gap_squares > 0.0 ? step.tau_cg * G / gap_squares : gap_step) : step.tau_cg;
-        } else {
-            // G = 0: the free set is solved, only set changes remain. Otherwise the direction
-            // lost conjugacy to rounding: no step now, steepest descent next.
-            step.tau_cg = 0.0;
-            degenerate = G > 0.0;
-        }
-        step.tau_overlap = gap_step;
-
-        // trial pressures, their sum and the set changes (B-15 ... B-17). When the step stays
-        // inside the window of the listed nodes and no node reaches H (with a margin for
-        // rounding), the sum follows from the sums above and the list; otherwise one pass
-        // evaluates every trial pressure.
-        double free_sum = 0.0;
-        long capped = 0, entered = 0;
-        bool corrected = false;
-        const double margin = 1.0 - 1e-12;
-        const bool sum_from_sums = !any_capped_before && candidate_count <= capacity &&
-                                   step.tau_cg < margin * clip_window && step.tau_cg < margin * cap_step &&
-                                   step.tau_overlap * overlap_max < margin * H;
-        if (sum_from_sums) {
-            // the unlisted free nodes stay free; the listed ones that reach p <= 0 drop out
-            double dropped = 0.0;
-            bool clipped = false;
-            for (std::size_t k = 0; k < candidate_count; ++k) {
-                const std::size_t c = candidates[k];
-                const double value = p[c] - step.tau_cg * t[c];
-                if (value <= 0.0) {
-                    dropped += value;
-                    clipped = true;
-                }
-            }
-            free_sum = free_pressure_sum - step.tau_cg * direction_sum + step.tau_overlap * overlap_sum - dropped;
-            entered = overlapping;
-            corrected = overlapping > 0 || clipped;
-        } else {
-            for (std::size_t c = 0; c < n; ++c) {
-                const double g = h[c] + u[c] - gap_mean;
-                const Trial trial = trial_pressure(p[c], t[c], g, step);
-                if (trial.pressure >= H) ++capped;
-                else free_sum += trial.pressure;
-                entered += trial.entered;
-                corrected = corrected || trial.corrected;
-            }
-        }
-        // delta = 0 when nodes entered the contact (B-16); Polak-Ribiere carries on
-        reset_direction = (!polak_ribiere && entered > 0) || degenerate;
-
-        // load balance (B-18, B-19: p <- (F_n / F_it) p; the thesis text has the ratio inverted)
-        double scale_free = 1.0, scale_capped = 1.0;
-        if (load_control) {
-            const double room = target - (capped > 0 ? H * capped : 0.0);
-            if (room > 0.0 && free_sum > 0.0) {
-                scale_free = room / free_sum;
-            } else {
-                const double total = free_sum + (capped > 0 ? H * capped : 0.0);
-                scale_free = scale_capped = total > 0.0 ? target / total : 1.0;
-            }
-        }
-        const bool incremental = !corrected && capped == 0 && !any_capped_before && since_refresh < refresh_interval;
-
-        // new pressure, change (B-20), and either the displacement update with the next
-        // free-set sums, or the new pressure written to the transform buffer (r is not needed
-        // then) for u = K * p
-        double change = 0.0, pressure_sum = 0.0;
-        bool clipped_late = false;
-        GapSums next;
-        const double next_reference = gap_mean;
-        auto new_pressure = [&](std::size_t c) {
-            const double g = h[c] + u[c] - gap_mean;
-            const double trial = trial_value(p[c], t[c], g, is_free(p[c], H), step);
-            double value = trial < H ? scale_free * trial : scale_capped * H;
-            if (value > H) {
-                value = H;
-                clipped_late = true;
-            }
-            change += std::abs(value - p[c]);
-            pressure_sum += value;
-            p[c] = value;
-            return value;
-        };
-        if (incremental) {
-            for (int i = 0; i < nx; ++i) {
-                const double* row = r + i * r_stride;
-                const std::size_t base = static_cast<std::size_t>(i) * ny;
-                for (int j = 0; j < ny; ++j) {
-                    const std::size_t c = base + j;
-                    const double value = new_pressure(c);
-                    u[c] = scale_free * (u[c] - step.tau_cg * row[j]);
-                    next.add_if(is_free(value, H), h[c] + u[c] - next_reference, previous_at(c));
-                }
-            }
-            if (clipped_late) {
-                full_displacement(pressure);
-                ++result.convolutions;
-                since_refresh = 0;
-                next = gap_sums(next_reference);
-            } else {
-                ++since_refresh;
-            }
-        } else {
-            {
-                auto in = convolution_.input();
-                double* buffer = in.data();
-                const Eigen::Index stride = in.outerStride();
-                for (int i = 0; i < nx; ++i) {
-                    double* row = buffer + i * stride;
-                    const std::size_t base = static_cast<std::size_t>(i) * ny;
-                    for (int j = 0; j < ny; ++j) row[j] = new_pressure(base + j);
-                }
-            }
-            auto displacement = convolution_.transform(normal_kernel_);
-            ++result.convolutions;
-            since_refresh = 0;
-            const double* d = displacement.data();
-            const Eigen::Index d_stride = displacement.outerStride();
-            for (int i = 0; i < nx; ++i) {
-                const double* row = d + i * d_stride;
-                const std::size_t base = static_cast<std::size_t>(i) * ny;
-                for (int j = 0; j < ny; ++j) {
-                    const std::size_t c = base + j;
-                    u[c] = row[j];
-                    next.add_if(is_free(p[c], H), h[c] + u[c] - next_reference, previous_at(c));
-                }
-            }
-        }
-        sums = next;
-        reference = next_reference;
-
-        const double residual = load_control ? change / target : (pressure_sum > 0.0 ? change / pressure_sum : 0.0);
-        result.residual = residual;
-        if (!std::isfinite(residual)) break;  // reported as not converged
-        // a load-controlled iteration whose pressure vanished cannot recover (no free node, no
-        // overlap left to enter; seen from a scattered capped start): a warm start is dropped for
-        // the cold one, a cold start reports non-convergence, never a zero-load solution
-        if (load_control && !(pressure_sum > 0.0)) {
-            result.residual = 1.0;
-            collapsed = true;
-            break;
-        }
-        // converged: small change and, with load control, the load carried
-        const bool balanced = !load_control || std::abs(pressure_sum - target) <= 1e-9 * target;
-        if (residual <= settings.tolerance && !degenerate && balanced) {
-            result.converged = true;
-            break;
-        }
-        if (residual < best_residual) {
-            best_residual = residual;
-            best_iteration = iteration;
-        } else if (preconditioned && finite_hardness && iteration - best_iteration >= stall_iterations) {
-            stalled = true;
-            break;
         }
     }
+    auto smoothed = convolution.transform(solver.preconditioner_);
+    ++result.convolutions;
+    const Eigen::Index stride = smoothed.outerStride();
+    double z_sum = 0.0, gz = 0.0, g_sum = 0.0, z_previous = 0.0, previous_sum = 0.0;
+    for (int i = 0; i < nx; ++i) {
+        const double* row = smoothed.data() + i * stride;
+        const std::size_t base = static_cast<std::size_t>(i) * ny;
+        for (int j = 0; j < ny; ++j) {
+            const std::size_t c = base + j;
+            if (p[c] > 0.0 && p[c] < H) {
+                const double g = h[c] + u[c] - gap_mean;
+                z_sum += row[j];
+                gz += g * row[j];
+                g_sum += g;
+                const double previous = previous_at(r_old, c);
+                z_previous += row[j] * previous;
+                previous_sum += previous;
+            }
+        }
+    }
+    gap.z_mean = load_control ? z_sum / sums.free : 0.0;
+    gap.gap_squares = gap.G;
+    gap.G = std::max(0.0, gz - gap.z_mean * g_sum);
+    gap.G_cross = z_previous - gap.z_mean * previous_sum;
+    gap.use_z = true;
+}
 
-    // exact displacement of the final pressure, approach and counts
+// B-8 (Fletcher-Reeves, restarted after set changes), or Polak-Ribiere with its own restart at
+// a negative factor
+double PolonskyKeerSolver::NormalIteration::direction_factor(const FreeSetGap& gap) {
+    double factor = 0.0;
+    if (!reset_direction && G_old > 0.0)
+        factor = polak_ribiere ? std::max(0.0, (gap.G - gap.G_cross) / G_old) : gap.G / G_old;
+    G_old = gap.G;
+    return factor;
+}
+
+// conjugate direction (B-8, B-9), written to the transform buffer at the same time, with the
+// sums the step needs and the last free-set gap for Polak-Ribiere
+DirectionSums PolonskyKeerSolver::NormalIteration::direction(const FreeSetGap& gap, double factor) {
+    const double H = hardness, gap_mean = gap.gap_mean, z_mean = gap.z_mean;
+    const bool use_z = gap.use_z, finite = finite_hardness;
+    double gap_direction = 0.0, direction_sum = 0.0, free_pressure_sum = 0.0;
+    double overlap_sum = 0.0, overlap_max = 0.0;
+    long overlapping = 0;
+    bool any_capped_before = false;
+    // free nodes that a step below the window can bring to p = 0 (p - tau t <= 0) are listed,
+    // so that the step's pressure sum needs no pass when they are few
+    const double clip_window = clip_window_factor * tau_previous;
+    std::uint32_t* candidates = solver.leaving_candidates_.data();
+    const std::size_t capacity = solver.leaving_candidates_.size();
+    std::size_t candidate_count = 0;
+    double cap_step = std::numeric_limits<double>::infinity();
+    auto in = solver.convolution_.input();
+    double* buffer = in.data();
+    const Eigen::Index stride = in.outerStride();
+    for (int i = 0; i < nx; ++i) {
+        double* row = buffer + i * stride;
+        const std::size_t base = static_cast<std::size_t>(i) * ny;
+        for (int j = 0; j < ny; ++j) {
+            const std::size_t c = base + j;
+            const double pc = p[c];
+            const double g = h[c] + u[c] - gap_mean;
+            double value = 0.0;
+            if (pc > 0.0 && pc < H) {
+                value = (use_z ? row[j] - z_mean : g) + factor * t[c];
+                gap_direction += g * value;
+                direction_sum += value;
+                free_pressure_sum += pc;
+                if (value > 0.0) {
+                    if (pc < clip_window * value) {
+                        if (candidate_count < capacity) candidates[candidate_count] = static_cast<std::uint32_t>(c);
+                        ++candidate_count;
+                    }
+                } else if (value < 0.0 && finite) {
+                    cap_step = std::min(cap_step, (H - pc) / -value);
+                }
+            } else if (pc <= 0.0) {
+                if (g < 0.0) {
+                    ++overlapping;
+                    overlap_sum -= g;
+                    overlap_max = std::max(overlap_max, -g);
+                }
+            } else {
+                any_capped_before = true;
+            }
+            t[c] = value;
+            row[j] = value;
+            if (r_old != nullptr) r_old[c] = static_cast<float>((pc > 0.0 && pc < H) ? g : 0.0);
+        }
+    }
+    return {.gap_direction = gap_direction,
+            .direction_sum = direction_sum,
+            .free_pressure_sum = free_pressure_sum,
+            .overlap_sum = overlap_sum,
+            .overlap_max = overlap_max,
+            .overlapping = overlapping,
+            .any_capped_before = any_capped_before,
+            .clip_window = clip_window,
+            .candidate_count = candidate_count,
+            .cap_step = cap_step};
+}
+
+// r = K * t (B-10), its mean over the free set (B-11, B-12) and the step (B-13)
+StepLength PolonskyKeerSolver::NormalIteration::step_length(const FreeSetGap& gap, const DirectionSums& directions) {
+    const double H = hardness;
+    auto response = solver.convolution_.transform(solver.normal_kernel_);
+    ++result.convolutions;
+    const double* r = response.data();
+    const Eigen::Index r_stride = response.outerStride();
+    double response_sum = 0.0, response_direction = 0.0;
+    for (int i = 0; i < nx; ++i) {
+        const double* row = r + i * r_stride;
+        const std::size_t base = static_cast<std::size_t>(i) * ny;
+        for (int j = 0; j < ny; ++j) {
+            const std::size_t c = base + j;
+            // t = 0 off the free set
+            response_sum += static_cast<double>(is_free(p[c], H)) * row[j];
+            response_direction += row[j] * t[c];
+        }
+    }
+    const double response_mean = (load_control && sums.free > 0) ? response_sum / sums.free : 0.0;
+    const double denominator = response_direction - response_mean * directions.direction_sum;
+    const double gap_direction = directions.gap_direction;
+    StepLength length;
+    length.step.hardness = H;
+    length.response = r;
+    length.response_stride = r_stride;
+    if (denominator > 0.0 && gap_direction > 0.0 && std::isfinite(gap_direction / denominator)) {
+        length.step.tau_cg = gap_direction / denominator;
+        tau_previous = length.step.tau_cg;
+        // preconditioned, the step acts on z ~ M g: the re-entry step in gap units is
+        // tau (g . z) / (g . g) over the free set
+        if (!gap.use_z) gap_step = length.step.tau_cg;
+        else if (gap.gap_squares > 0.0) gap_step = length.step.tau_cg * gap.G / gap.gap_squares;
+    } else {
+        // G = 0: the free set is solved, only set changes remain. Otherwise the direction lost
+        // conjugacy to rounding: no step now, steepest descent next.
+        length.step.tau_cg = 0.0;
+        length.degenerate = gap.G > 0.0;
+    }
+    length.step.tau_overlap = gap_step;
+    return length;
+}
+
+// trial pressures, their sum and the set changes (B-15 ... B-17). When the step stays inside
+// the window of the listed nodes and no node reaches H (with a margin for rounding), the sum
+// follows from the direction sums and the list; otherwise one pass evaluates every trial.
+TrialSums PolonskyKeerSolver::NormalIteration::trial_sums(const FreeSetGap& gap, const DirectionSums& directions,
+                                                          const Step& step) const {
+    const double H = hardness, gap_mean = gap.gap_mean;
+    const double margin = 1.0 - 1e-12;
+    const bool sum_from_sums = !directions.any_capped_before &&
+                               directions.candidate_count <= solver.leaving_candidates_.size() &&
+                               step.tau_cg < margin * directions.clip_window &&
+                               step.tau_cg < margin * directions.cap_step &&
+                               step.tau_overlap * directions.overlap_max < margin * H;
+    TrialSums trial;
+    if (sum_from_sums) {
+        // the unlisted free nodes stay free; the listed ones that reach p <= 0 drop out
+        const std::uint32_t* candidates = solver.leaving_candidates_.data();
+        double dropped = 0.0;
+        bool clipped = false;
+        for (std::size_t k = 0; k < directions.candidate_count; ++k) {
+            const std::size_t c = candidates[k];
+            const double value = p[c] - step.tau_cg * t[c];
+            if (value <= 0.0) {
+                dropped += value;
+                clipped = true;
+            }
+        }
+        trial.free_sum = directions.free_pressure_sum - step.tau_cg * directions.direction_sum +
+                         step.tau_overlap * directions.overlap_sum - dropped;
+        trial.entered = directions.overlapping;
+        trial.corrected = directions.overlapping > 0 || clipped;
+        return trial;
+    }
+    double free_sum = 0.0;
+    long capped = 0, entered = 0;
+    bool corrected = false;
+    for (std::size_t c = 0; c < n; ++c) {
+        const double g = h[c] + u[c] - gap_mean;
+        const Trial node = trial_pressure(p[c], t[c], g, step);
+        if (node.pressure >= H) ++capped;
+        else free_sum += node.pressure;
+        entered += node.entered;
+        corrected = corrected || node.corrected;
+    }
+    trial.free_sum = free_sum;
+    trial.capped = capped;
+    trial.entered = entered;
+    trial.corrected = corrected;
+    return trial;
+}
+
+// B-18, B-19: p <- (F_n / F_it) p on the free nodes (the thesis text has the ratio inverted);
+// all nodes when the capped ones leave no room
+LoadScale PolonskyKeerSolver::NormalIteration::load_balance(const TrialSums& trial) const {
+    const double H = hardness;
+    LoadScale scale;
+    if (!load_control) return scale;
+    const double room = target - (trial.capped > 0 ? H * trial.capped : 0.0);
+    if (room > 0.0 && trial.free_sum > 0.0) {
+        scale.free = room / trial.free_sum;
+    } else {
+        const double total = trial.free_sum + (trial.capped > 0 ? H * trial.capped : 0.0);
+        scale.free = scale.capped = total > 0.0 ? target / total : 1.0;
+    }
+    return scale;
+}
+
+// new pressure with u <- s (u - tau r) and the next free-set sums in the same pass; a pressure
+// capped late makes the pass recompute u = K * p
+PressureChange PolonskyKeerSolver::NormalIteration::update_incrementally(double gap_mean, const StepLength& length,
+                                                                      const LoadScale& scale) {
+    const double H = hardness, next_reference = gap_mean;
+    const double scale_free = scale.free, tau = length.step.tau_cg;
+    NewPressure new_pressure{h, u, t, p, gap_mean, length.step, scale};
+    GapSums next;
+    for (int i = 0; i < nx; ++i) {
+        const double* row = length.response + i * length.response_stride;
+        const std::size_t base = static_cast<std::size_t>(i) * ny;
+        for (int j = 0; j < ny; ++j) {
+            const std::size_t c = base + j;
+            const double value = new_pressure(c);
+            u[c] = scale_free * (u[c] - tau * row[j]);
+            next.add_if(is_free(value, H), h[c] + u[c] - next_reference, previous_at(r_old, c));
+        }
+    }
+    if (new_pressure.clipped_late) {
+        solver.full_displacement(pressure);
+        ++result.convolutions;
+        since_refresh = 0;
+        next = free_set_sums(next_reference);
+    } else {
+        ++since_refresh;
+    }
+    sums = next;
+    reference = next_reference;
+    return {new_pressure.change, new_pressure.pressure_sum};
+}
+
+// new pressure written to the transform buffer (r is not needed then) for u = K * p, and the
+// next free-set sums in the pass that copies u
+PressureChange PolonskyKeerSolver::NormalIteration::update_by_convolution(double gap_mean, const Step& step,
+                                                                       const LoadScale& scale) {
+    const double H = hardness, next_reference = gap_mean;
+    NewPressure new_pressure{h, u, t, p, gap_mean, step, scale};
+    Convolution& convolution = solver.convolution_;
+    {
+        auto in = convolution.input();
+        double* buffer = in.data();
+        const Eigen::Index stride = in.outerStride();
+        for (int i = 0; i < nx; ++i) {
+            double* row = buffer + i * stride;
+            const std::size_t base = static_cast<std::size_t>(i) * ny;
+            for (int j = 0; j < ny; ++j) row[j] = new_pressure(base + j);
+        }
+    }
+    auto displacement = convolution.transform(solver.normal_kernel_);
+    ++result.convolutions;
+    since_refresh = 0;
+    const double* d = displacement.data();
+    const Eigen::Index d_stride = displacement.outerStride();
+    GapSums next;
+    for (int i = 0; i < nx; ++i) {
+        const double* row = d + i * d_stride;
+        const std::size_t base = static_cast<std::size_t>(i) * ny;
+        for (int j = 0; j < ny; ++j) {
+            const std::size_t c = base + j;
+            u[c] = row[j];
+            next.add_if(is_free(p[c], H), h[c] + u[c] - next_reference, previous_at(r_old, c));
+        }
+    }
+    sums = next;
+    reference = next_reference;
+    return {new_pressure.change, new_pressure.pressure_sum};
+}
+
+// the stopping rule (B-20) with the load carried; true also when the iteration cannot go on
+// (not finite, pressure vanished, preconditioned iteration stalled under the cap)
+bool PolonskyKeerSolver::NormalIteration::converged(int iteration, const PressureChange& update, bool degenerate) {
+    const double pressure_sum = update.pressure_sum;
+    const double residual =
+        load_control ? update.change / target : (pressure_sum > 0.0 ? update.change / pressure_sum : 0.0);
+    result.residual = residual;
+    if (!std::isfinite(residual)) return true;  // reported as not converged
+    // a load-controlled pressure that vanished cannot recover: a warm start is dropped for the
+    // cold one, a cold start reports non-convergence, never a zero-load solution
+    if (load_control && !(pressure_sum > 0.0)) {
+        result.residual = 1.0;
+        collapsed = true;
+        return true;
+    }
+    const bool balanced = !load_control || std::abs(pressure_sum - target) <= 1e-9 * target;
+    if (residual <= settings.tolerance && !degenerate && balanced) {
+        result.converged = true;
+        return true;
+    }
+    if (residual < best_residual) {
+        best_residual = residual;
+        best_iteration = iteration;
+    } else if (preconditioned && finite_hardness && iteration - best_iteration >= stall_iterations) {
+        stalled = true;
+        return true;
+    }
+    return false;
+}
+
+void PolonskyKeerSolver::NormalIteration::finish() {
+    const double H = hardness;
     if (since_refresh > 0) {
-        full_displacement(pressure);
+        solver.full_displacement(pressure);
         ++result.convolutions;
     }
-    if (load_control) {
-        // alpha = h + u on the free contact nodes (B-1); bounds from the other nodes if none
-        double sum = 0.0;
-        long free = 0;
-        double upper = std::numeric_limits<double>::infinity(), lower = -upper;
-        for (std::size_t c = 0; c < n; ++c) {
-            const double contact_gap = h[c] + u[c];
-            if (p[c] > 0.0 && p[c] < H) {
-                sum += contact_gap;
-                ++free;
-            } else if (p[c] <= 0.0) {
-                upper = std::min(upper, contact_gap);
-            } else {
-                lower = std::max(lower, contact_gap);
-            }
-        }
-        if (free > 0) alpha = sum / free;
-        else if (std::isfinite(upper) && std::isfinite(lower)) alpha = 0.5 * (upper + lower);
-        else alpha = std::isfinite(lower) ? lower : upper;
-    }
-    approach_ = alpha;
+    if (load_control) alpha = final_approach();
+    solver.approach_ = alpha;
     result.approach = alpha;
     double pressure_sum = 0.0;
     for (std::size_t c = 0; c < n; ++c) {
@@ -663,26 +859,65 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
         result.contact_points += p[c] > 0.0;
         result.capped_points += p[c] >= H;
     }
-    result.load = pressure_sum * cell_area;
-    // a second solve that replaces this result, its work counted with this one's
-    auto continue_with = [&](const ContactSettings& next_settings, bool next_warm) {
-        const int iterations = result.iterations, convolutions = result.convolutions;
-        result = solve_normal(separation, next_settings, next_warm, pressure);
-        result.iterations += iterations;
-        result.convolutions += convolutions;
-    };
-    if (collapsed && have_guess) {
-        continue_with(settings, false);
-    } else if (preconditioned && finite_hardness && (result.converged || stalled)) {
-        // Under the cap the preconditioned iteration is checked by the plain one, started from
-        // its result: one iteration when the capped set is right, and the plain iteration's
-        // answer when it is not or when the preconditioned one stalled (a stalled state is no
-        // start: the plain iteration then starts afresh).
-        ContactSettings plain = settings;
-        plain.preconditioned = false;
-        continue_with(plain, !stalled);
+    result.load = pressure_sum * solver.grid_.cell_area();
+}
+
+// alpha = h + u on the free contact nodes (B-1); bounds from the other nodes if none
+double PolonskyKeerSolver::NormalIteration::final_approach() const {
+    const double H = hardness;
+    double sum = 0.0;
+    long free = 0;
+    double upper = std::numeric_limits<double>::infinity(), lower = -upper;
+    for (std::size_t c = 0; c < n; ++c) {
+        const double contact_gap = h[c] + u[c];
+        if (p[c] > 0.0 && p[c] < H) {
+            sum += contact_gap;
+            ++free;
+        } else if (p[c] <= 0.0) {
+            upper = std::min(upper, contact_gap);
+        } else {
+            lower = std::max(lower, contact_gap);
+        }
     }
-    return result;
+    if (free > 0) return sum / free;
+    if (std::isfinite(upper) && std::isfinite(lower)) return 0.5 * (upper + lower);
+    return std::isfinite(lower) ? lower : upper;
+}
+
+// M = E* |k| / 2, the inverse of the Boussinesq spectrum 2 / (E* |k|); the lowest frequency of
+// the padded grid stands in for k = 0 (the mean is removed anyway)
+void PolonskyKeerSolver::make_preconditioner() {
+    const double smallest_k =
+        2.0 * std::numbers::pi / std::max(convolution_.padded_nx() * grid_.dx, convolution_.padded_ny() * grid_.dy);
+    const double modulus = composite_modulus_;
+    preconditioner_ = convolution_.spectrum_from_frequency([modulus, smallest_k](double kx, double ky) {
+        return std::complex<double>(0.5 * modulus * std::max(std::hypot(kx, ky), smallest_k), 0.0);
+    });
+}
+
+ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const ContactSettings& settings, bool warm,
+                                               Field& pressure) {
+    if (settings.preconditioned && preconditioner_.empty()) make_preconditioner();
+    NormalIteration iteration(*this, separation, settings, pressure);
+    if (iteration.initial_pressure(warm)) return iteration.result;
+    iteration.first_free_set_sums();
+    for (int k = 1; k <= settings.max_iterations; ++k)
+        if (!iteration.iterate(k)) break;
+    iteration.finish();
+    const ContactResult& result = iteration.result;
+    // A collapsed warm start is solved again from the cold start. Under the cap the
+    // preconditioned iteration is checked by the plain one, started from its result (one
+    // iteration when the capped set is right), or afresh when it stalled.
+    const bool cold_again = iteration.collapsed && iteration.have_guess;
+    const bool plain_check =
+        !cold_again && settings.preconditioned && iteration.finite_hardness && (result.converged || iteration.stalled);
+    if (!cold_again && !plain_check) return result;
+    ContactSettings next_settings = settings;
+    if (plain_check) next_settings.preconditioned = false;
+    ContactResult next = solve_normal(separation, next_settings, plain_check && !iteration.stalled, pressure);
+    next.iterations += result.iterations;
+    next.convolutions += result.convolutions;
+    return next;
 }
 
 void PolonskyKeerSolver::surface_fields(const Field& separation, const Field& pressure, Field* gap,

@@ -94,8 +94,10 @@ public:
     const KernelSpectrum& normal_kernel() const { return normal_kernel_; }
 
 private:
+    struct NormalIteration;  // the iteration state and its steps (polonsky_keer.cpp)
     ContactResult solve_normal(const Field& separation, const ContactSettings& settings, bool warm, Field& pressure);
     void full_displacement(const Field& pressure);
+    void make_preconditioner();
 
     Grid grid_;
     ElasticPair materials_;
