@@ -26,6 +26,7 @@ add_executable(sdk_tests ${sdk_test_sources})
 target_link_libraries(sdk_tests PRIVATE tribosim::sdk tribosim_catch_main)
 target_include_directories(sdk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_test(NAME sdk COMMAND sdk_tests)
+target_sources(sdk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/reference_polonsky_keer.cpp)
 
 # The installed tree and an out-of-tree plugin built against it.
 add_test(NAME out_of_tree_plugin

@@ -13,3 +13,7 @@ add_executable(tribosim cli/main.cpp ${bench_sources})
 target_link_libraries(tribosim PRIVATE tribosim_kernel)
 set_target_properties(tribosim PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS tribosim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The contact benchmark times the textbook Polonsky-Keer loop that the sdk tests check the solver against.
+target_sources(tribosim PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/reference_polonsky_keer.cpp)
+target_include_directories(tribosim PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -2,7 +2,7 @@
 // [--plan-seconds 30] [--preconditioned] [--restart] [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
 // rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure,
 // steel on steel), against one bare FFT convolution of the same size made with the same plans,
-// and against a textbook Polonsky-Keer loop on the same surface (plain_*; max |dp| / max p
+// and against the textbook Polonsky-Keer loop of tests/support on the same surface (plain_*; max |dp| / max p
 // between the two converged pressures in plain_max_pressure_difference). Times are wall clock
 // and, in the *_cpu_* fields, CPU time of the process (robust to other work on the machine).
 #include <algorithm>
@@ -24,12 +24,17 @@
 #include "tribosim/numerics/fftw_planner.hpp"
 #include "tribosim/numerics/polonsky_keer.hpp"
 #include "tribosim/numerics/random_surface.hpp"
+#include "reference_polonsky_keer.hpp"
 
 namespace {
 
 using namespace tribosim;
 using namespace tribosim::numerics;
 using tribosim::bench::now_seconds;
+using tribosim::testing::boussinesq_inverse;
+using tribosim::testing::reference_polonsky_keer;
+using tribosim::testing::ReferenceContactResult;
+using tribosim::testing::ReferenceContactSettings;
 
 // CPU time of this process: on a shared machine where other work takes the cores, wall time
 // includes the time the process waited for one, CPU time does not
@@ -39,119 +44,206 @@ double cpu_seconds() {
     return static_cast<double>(time.tv_sec) + 1e-9 * static_cast<double>(time.tv_nsec);
 }
 
-
-// The textbook single-loop conjugate gradient of Polonsky & Keer (1999), load control, no
-// hardness, as the reference for the solver's iteration count: every iteration recomputes
-// u = K * p and convolves the direction (two convolutions), the contact set is {p > 0}, and
-// it stops on the solver's rule dx dy sum |p - p_old| / F <= tolerance. Gap g = h + u - mean.
-struct PlainResult {
-    bool converged = false;
-    int iterations = 0;
-    int convolutions = 0;
-};
-
-// With `preconditioner` (the spectrum of an approximate inverse of K), the conjugate gradient is
-// preconditioned: z = M * g on the contact set, its contact-set mean removed, t = z + delta t,
-// delta = (g . z) / (g . z)_old (Vollebregt 2014, J. Comput. Phys. 257, FFT-based preconditioner
-// M = E* |k| / 2, the inverse of the Boussinesq operator 2 / (E* |k|)). One more convolution per
-// iteration. `warm_start`: start from `pressure` rescaled to the load.
-PlainResult plain_polonsky_keer(Convolution& convolution, const KernelSpectrum& kernel, const Field& separation,
-                                double pressure_sum, double tolerance, int max_iterations, Field& pressure,
-                                const KernelSpectrum* preconditioner = nullptr, bool warm_start = false) {
-    const Eigen::Index n = separation.size();
-    const double* h = separation.data();
-    Field displacement(separation.rows(), separation.cols()), gap = displacement, response = displacement;
-    Field direction = Field::Zero(separation.rows(), separation.cols());
-    Field previous = displacement, preconditioned = displacement;
-    if (warm_start && pressure.sum() > 0.0) pressure *= pressure_sum / pressure.sum();
-    else pressure.setConstant(pressure_sum / static_cast<double>(n));
-    double* p = pressure.data();
-    double* u = displacement.data();
-    double* g = gap.data();
-    double* t = direction.data();
-    double* r = response.data();
-    double G_old = 1.0;
-    bool conjugate = false;  // delta of the paper: 0 on the first step and after nodes entered
-    PlainResult result;
-    for (int iteration = 1; iteration <= max_iterations; ++iteration) {
-        result.iterations = iteration;
-        convolution.input() = pressure;
-        displacement = convolution.transform(kernel);
-        ++result.convolutions;
-        // gap relative to its mean over the contact set, G
-        double gap_sum = 0.0;
-        long contact = 0;
-        for (Eigen::Index c = 0; c < n; ++c)
-            if (p[c] > 0.0) {
-                gap_sum += h[c] + u[c];
-                ++contact;
-            }
-        const double gap_mean = gap_sum / static_cast<double>(contact);
-        for (Eigen::Index c = 0; c < n; ++c) g[c] = h[c] + u[c] - gap_mean;
-        double* z = g;
-        if (preconditioner != nullptr) {
-            for (Eigen::Index c = 0; c < n; ++c) previous.data()[c] = p[c] > 0.0 ? g[c] : 0.0;
-            convolution.input() = previous;
-            preconditioned = convolution.transform(*preconditioner);
-            ++result.convolutions;
-            z = preconditioned.data();
-            double z_sum = 0.0;
-            for (Eigen::Index c = 0; c < n; ++c)
-                if (p[c] > 0.0) z_sum += z[c];
-            const double z_mean = z_sum / static_cast<double>(contact);
-            for (Eigen::Index c = 0; c < n; ++c) z[c] -= z_mean;
-        }
-        double G = 0.0;
-        for (Eigen::Index c = 0; c < n; ++c)
-            if (p[c] > 0.0) G += g[c] * z[c];
-        // conjugate direction on the contact set
-        const double factor = conjugate ? G / G_old : 0.0;
-        G_old = G;
-        for (Eigen::Index c = 0; c < n; ++c) t[c] = p[c] > 0.0 ? z[c] + factor * t[c] : 0.0;
-        // r = K * t minus its contact-set mean, step length
-        convolution.input() = direction;
-        response = convolution.transform(kernel);
-        ++result.convolutions;
-        double response_sum = 0.0;
-        for (Eigen::Index c = 0; c < n; ++c)
-            if (p[c] > 0.0) response_sum += r[c];
-        const double response_mean = response_sum / static_cast<double>(contact);
-        double gap_direction = 0.0, response_direction = 0.0;
-        for (Eigen::Index c = 0; c < n; ++c)
-            if (p[c] > 0.0) {
-                gap_direction += g[c] * t[c];
-                response_direction += (r[c] - response_mean) * t[c];
-            }
-        const double tau = gap_direction / response_direction;
-        // step, projection on p >= 0, overlapping nodes enter with the gap step
-        previous = pressure;
-        for (Eigen::Index c = 0; c < n; ++c)
-            if (p[c] > 0.0) p[c] = std::max(0.0, p[c] - tau * t[c]);
-        long entered = 0;
-        for (Eigen::Index c = 0; c < n; ++c)
-            if (p[c] == 0.0 && g[c] < 0.0) {
-                p[c] = -tau * g[c];
-                ++entered;
-            }
-        conjugate = entered == 0;
-        // load balance and the stopping rule
-        pressure *= pressure_sum / pressure.sum();
-        const double change = (pressure - previous).abs().sum() / pressure_sum;
-        if (!std::isfinite(change)) break;
-        if (change <= tolerance) {
-            result.converged = true;
-            break;
-        }
-    }
-    return result;
-}
-
 // 2x2 cell means: the surface on a twice coarser grid
 Field coarsen(const Field& fine) {
     Field coarse(fine.rows() / 2, fine.cols() / 2);
     for (Eigen::Index i = 0; i < coarse.rows(); ++i)
         for (Eigen::Index j = 0; j < coarse.cols(); ++j) coarse(i, j) = fine.block(2 * i, 2 * j, 2, 2).mean();
     return coarse;
+}
+
+// The reference of the convolution timings: one bare zero-padded convolution as the standard
+// DC-FFT does it, full 2D in-place r2c + real spectral product + c2r of the padded size, FFTW
+// plans made the same way as the solver's (same flags, threads and wisdom).
+class ReferenceConvolution {
+public:
+    ReferenceConvolution(const Convolution& convolution, int threads)
+        : padded_x_(convolution.padded_nx()),
+          padded_y_(convolution.padded_ny()),
+          complex_y_(static_cast<std::size_t>(padded_y_ / 2 + 1)),
+          complex_count_(static_cast<std::size_t>(padded_x_) * complex_y_),
+          buffer_(fftw_alloc_complex(complex_count_)),
+          kernel_(complex_count_, 1.0 / (static_cast<double>(padded_x_) * padded_y_)) {
+        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+        fftw_plan_with_nthreads(threads);
+        double* real = reinterpret_cast<double*>(buffer_);
+        forward_ = fftw_plan_dft_r2c_2d(padded_x_, padded_y_, real, buffer_, FFTW_MEASURE);
+        backward_ = fftw_plan_dft_c2r_2d(padded_x_, padded_y_, buffer_, real, FFTW_MEASURE);
+        fftw_plan_with_nthreads(1);
+    }
+    ReferenceConvolution(const ReferenceConvolution&) = delete;
+    ReferenceConvolution& operator=(const ReferenceConvolution&) = delete;
+    ~ReferenceConvolution() {
+        {
+            std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+            fftw_destroy_plan(forward_);
+            fftw_destroy_plan(backward_);
+        }
+        fftw_free(buffer_);
+    }
+
+    // `repeats` timings of this convolution of `pressure` and of the solver's own (which
+    // transforms only the non-zero rows, 3/4 of the work), interleaved
+    void time(const Field& pressure, PolonskyKeerSolver& solver, int repeats) {
+        Convolution& convolution = solver.convolution();
+        for (int r = 0; r < repeats; ++r) {
+            double t0 = now_seconds();
+            const double c0 = cpu_seconds();
+            double* real = reinterpret_cast<double*>(buffer_);
+            const std::size_t stride = 2 * complex_y_;
+            for (int i = 0; i < padded_x_; ++i) {
+                double* row = real + static_cast<std::size_t>(i) * stride;
+                if (i < pressure.rows()) {
+                    for (int j = 0; j < pressure.cols(); ++j) row[j] = pressure(i, j);
+                    std::fill(row + pressure.cols(), row + stride, 0.0);
+                } else {
+                    std::fill(row, row + stride, 0.0);
+                }
+            }
+            fftw_execute_dft_r2c(forward_, real, buffer_);
+            for (std::size_t c = 0; c < complex_count_; ++c) {
+                buffer_[c][0] *= kernel_[c];
+                buffer_[c][1] *= kernel_[c];
+            }
+            fftw_execute_dft_c2r(backward_, buffer_, real);
+            double t1 = now_seconds();
+            const double c1 = cpu_seconds();
+            if (real[0] < -1.0) std::puts("");  // keep the result alive
+            samples.push_back(t1 - t0);
+            cpu_samples.push_back(c1 - c0);
+            t0 = now_seconds();
+            auto in = convolution.input();
+            in = pressure;
+            auto out = convolution.transform(solver.normal_kernel());
+            t1 = now_seconds();
+            if (out(0, 0) < -1.0) std::puts("");
+            own_samples.push_back(t1 - t0);
+        }
+    }
+
+    // the buffer and kernel, which are not the solver's memory
+    long long bytes() const {
+        return static_cast<long long>(complex_count_ * (sizeof(fftw_complex) + sizeof(double)));
+    }
+
+    std::vector<double> samples, cpu_samples, own_samples;
+
+private:
+    int padded_x_, padded_y_;
+    std::size_t complex_y_, complex_count_;
+    fftw_complex* buffer_;
+    std::vector<double> kernel_;
+    fftw_plan forward_ = nullptr, backward_ = nullptr;
+};
+
+double median(std::vector<double>& samples) {
+    std::sort(samples.begin(), samples.end());
+    return samples[samples.size() / 2];
+}
+
+struct ColdSolve {
+    ContactResult result;
+    double seconds = 0.0;
+    double cpu_seconds = 0.0;
+    double fft_convolution_seconds = 0.0;
+    double fft_convolution_cpu_seconds = 0.0;
+    double fft_convolution_min_seconds = 0.0;  // interference only slows down
+    double solver_convolution_seconds = 0.0;
+    long long reference_bytes = 0;
+};
+
+// The cold solve from `pressure`, with the convolutions timed before and after it (median of
+// both) so that a busy machine affects both sides alike.
+ColdSolve cold_solve(PolonskyKeerSolver& solver, const Field& separation, const ContactSettings& settings,
+                     int threads, Field& pressure) {
+    ReferenceConvolution reference(solver.convolution(), threads);
+    const int repeats = std::max(5, static_cast<int>(1e7 / solver.grid().size()));
+    reference.time(pressure, solver, repeats);
+    ColdSolve cold;
+    const double start = now_seconds();
+    const double cpu_start = cpu_seconds();
+    cold.result = solver.solve(separation, settings, pressure);
+    cold.seconds = now_seconds() - start;
+    cold.cpu_seconds = cpu_seconds() - cpu_start;
+    reference.time(pressure, solver, repeats);
+    cold.fft_convolution_seconds = median(reference.samples);
+    cold.fft_convolution_cpu_seconds = median(reference.cpu_samples);
+    cold.fft_convolution_min_seconds = reference.samples.front();
+    cold.solver_convolution_seconds = median(reference.own_samples);
+    cold.reference_bytes = reference.bytes();
+    return cold;
+}
+
+struct ReferenceRuns {
+    ReferenceContactResult plain, preconditioned, preconditioned_warm;
+    double plain_seconds = 0.0, plain_cpu_seconds = 0.0, plain_difference = -1.0;
+    double preconditioned_seconds = 0.0, preconditioned_difference = -1.0;
+};
+
+// The textbook loop (tests/support) on the same surface, tolerance, plans and kernel; then
+// preconditioned, cold and warm (1 % step from its converged pressure). Differences are
+// max |dp| / max p against the solver's `pressure`.
+ReferenceRuns reference_runs(PolonskyKeerSolver& solver, const Field& separation, const ContactSettings& settings,
+                             const Field& pressure) {
+    const Grid& grid = solver.grid();
+    Convolution& convolution = solver.convolution();
+    ReferenceRuns runs;
+    ReferenceContactSettings reference;
+    reference.pressure_sum = settings.load / grid.cell_area();
+    reference.tolerance = settings.tolerance;
+    reference.max_iterations = settings.max_iterations;
+    Field plain_pressure = grid.zeros();
+    double start = now_seconds();
+    const double cpu_start = cpu_seconds();
+    runs.plain = reference_polonsky_keer(convolution, solver.normal_kernel(), separation, reference, plain_pressure);
+    runs.plain_seconds = now_seconds() - start;
+    runs.plain_cpu_seconds = cpu_seconds() - cpu_start;
+    runs.plain_difference = (plain_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
+
+    const KernelSpectrum inverse = boussinesq_inverse(convolution, solver.composite_modulus());
+    reference.preconditioner = &inverse;
+    Field preconditioned_pressure = grid.zeros();
+    start = now_seconds();
+    runs.preconditioned =
+        reference_polonsky_keer(convolution, solver.normal_kernel(), separation, reference, preconditioned_pressure);
+    runs.preconditioned_seconds = now_seconds() - start;
+    runs.preconditioned_difference = (preconditioned_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
+    reference.pressure_sum = 1.01 * settings.load / grid.cell_area();
+    reference.warm_start = true;
+    runs.preconditioned_warm =
+        reference_polonsky_keer(convolution, solver.normal_kernel(), separation, reference, preconditioned_pressure);
+    return runs;
+}
+
+// Solve on the twice coarser grid, inject the pressure, warm-start the fine solve; as JSON.
+std::string coarse_to_fine(PolonskyKeerSolver& solver, const Field& separation, const ContactSettings& settings,
+                           const ElasticPair& materials) {
+    const Grid& grid = solver.grid();
+    const int n = grid.nx;
+    double start = now_seconds();
+    Grid coarse_grid = grid;
+    coarse_grid.nx = coarse_grid.ny = n / 2;
+    coarse_grid.dx = coarse_grid.dy = 2.0 * grid.dx;
+    PolonskyKeerSolver coarse_solver(coarse_grid, materials);
+    const double coarse_setup = now_seconds() - start;
+    start = now_seconds();
+    Field coarse_separation = coarsen(separation);
+    coarse_separation -= coarse_separation.minCoeff();
+    Field coarse_pressure = coarse_grid.zeros();
+    const ContactResult coarse = coarse_solver.solve(coarse_separation, settings, coarse_pressure);
+    Field guess(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) guess(i, j) = coarse_pressure(i / 2, j / 2);
+    ContactSettings fine_settings = settings;
+    fine_settings.warm_start = true;
+    const ContactResult fine = solver.solve(separation, fine_settings, guess);
+    const double total = now_seconds() - start;
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "{\"coarse_iterations\": %d, \"fine_iterations\": %d, \"seconds\": %.6g, "
+                  "\"coarse_setup_seconds\": %.6g, \"converged\": %s}",
+                  coarse.iterations, fine.iterations, total, coarse_setup, fine.converged ? "true" : "false");
+    return text;
 }
 
 int bench_contact(const tribosim::bench::Options& options) {
@@ -190,83 +282,9 @@ int bench_contact(const tribosim::bench::Options& options) {
     if (options.flag("restart")) settings.direction_update = ContactSettings::DirectionUpdate::restart;
     const bool restart = settings.direction_update == ContactSettings::DirectionUpdate::restart;
     Field pressure = grid.zeros();
-    // The reference: one bare zero-padded convolution as the standard DC-FFT does it, full 2D
-    // in-place r2c + real spectral product + c2r of the padded size, FFTW plans made the same way
-    // (same flags, threads and wisdom). The solver's own convolution object transforms only the
-    // non-zero rows (3/4 of the work); it is timed too. Both are timed before and after the
-    // solve (median of both) so that a busy machine affects both sides alike.
-    Convolution& convolution = solver.convolution();
-    const int padded_x = convolution.padded_nx(), padded_y = convolution.padded_ny();
-    const std::size_t complex_y = static_cast<std::size_t>(padded_y / 2 + 1);
-    const std::size_t complex_count = static_cast<std::size_t>(padded_x) * complex_y;
-    fftw_complex* reference_buffer = fftw_alloc_complex(complex_count);
-    std::vector<double> reference_kernel(complex_count, 1.0 / (static_cast<double>(padded_x) * padded_y));
-    fftw_plan reference_forward = nullptr, reference_backward = nullptr;
-    {
-        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-        fftw_plan_with_nthreads(threads);
-        double* real = reinterpret_cast<double*>(reference_buffer);
-        reference_forward = fftw_plan_dft_r2c_2d(padded_x, padded_y, real, reference_buffer, FFTW_MEASURE);
-        reference_backward = fftw_plan_dft_c2r_2d(padded_x, padded_y, reference_buffer, real, FFTW_MEASURE);
-        fftw_plan_with_nthreads(1);
-    }
-    const int repeats = std::max(5, static_cast<int>(1e7 / grid.size()));
-    std::vector<double> samples, cpu_samples, own_samples;
-    auto time_convolutions = [&] {
-        for (int r = 0; r < repeats; ++r) {
-            double t0 = now_seconds();
-            const double c0 = cpu_seconds();
-            double* real = reinterpret_cast<double*>(reference_buffer);
-            const std::size_t stride = 2 * complex_y;
-            for (int i = 0; i < padded_x; ++i) {
-                double* row = real + static_cast<std::size_t>(i) * stride;
-                if (i < n) {
-                    for (int j = 0; j < n; ++j) row[j] = pressure(i, j);
-                    std::fill(row + n, row + stride, 0.0);
-                } else {
-                    std::fill(row, row + stride, 0.0);
-                }
-            }
-            fftw_execute_dft_r2c(reference_forward, real, reference_buffer);
-            for (std::size_t c = 0; c < complex_count; ++c) {
-                reference_buffer[c][0] *= reference_kernel[c];
-                reference_buffer[c][1] *= reference_kernel[c];
-            }
-            fftw_execute_dft_c2r(reference_backward, reference_buffer, real);
-            double t1 = now_seconds();
-            const double c1 = cpu_seconds();
-            if (real[0] < -1.0) std::puts("");  // keep the result alive
-            samples.push_back(t1 - t0);
-            cpu_samples.push_back(c1 - c0);
-            t0 = now_seconds();
-            auto in = convolution.input();
-            in = pressure;
-            auto out = convolution.transform(solver.normal_kernel());
-            t1 = now_seconds();
-            if (out(0, 0) < -1.0) std::puts("");
-            own_samples.push_back(t1 - t0);
-        }
-    };
-    time_convolutions();
-    start = now_seconds();
-    double cpu_start = cpu_seconds();
-    const ContactResult cold = solver.solve(separation, settings, pressure);
-    const double seconds = now_seconds() - start;
-    const double solve_cpu_seconds = cpu_seconds() - cpu_start;
-    time_convolutions();
-    std::sort(samples.begin(), samples.end());
-    std::sort(cpu_samples.begin(), cpu_samples.end());
-    const double fft_convolution_seconds = samples[samples.size() / 2];
-    const double fft_convolution_cpu_seconds = cpu_samples[cpu_samples.size() / 2];
-    const double fft_convolution_min_seconds = samples.front();  // interference only slows down
-    std::sort(own_samples.begin(), own_samples.end());
-    const double solver_convolution_seconds = own_samples[own_samples.size() / 2];
-    {
-        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
-        fftw_destroy_plan(reference_forward);
-        fftw_destroy_plan(reference_backward);
-    }
-    fftw_free(reference_buffer);
+    const ColdSolve cold_run = cold_solve(solver, separation, settings, threads, pressure);
+    const ContactResult& cold = cold_run.result;
+    const double seconds = cold_run.seconds;
     const long long peak_memory = tribosim::bench::peak_memory_bytes();
 
     // warm start after a 1 % load increase
@@ -280,76 +298,19 @@ int bench_contact(const tribosim::bench::Options& options) {
 
     const double seconds_per_iteration = seconds / std::max(1, cold.iterations);
     const double convolutions_per_iteration = static_cast<double>(cold.convolutions) / std::max(1, cold.iterations);
-    const double overhead_ratio = seconds_per_iteration / (convolutions_per_iteration * fft_convolution_seconds);
-    const double cpu_seconds_per_iteration = solve_cpu_seconds / std::max(1, cold.iterations);
+    const double overhead_ratio =
+        seconds_per_iteration / (convolutions_per_iteration * cold_run.fft_convolution_seconds);
+    const double cpu_seconds_per_iteration = cold_run.cpu_seconds / std::max(1, cold.iterations);
     const double overhead_ratio_cpu =
-        cpu_seconds_per_iteration / (convolutions_per_iteration * fft_convolution_cpu_seconds);
-    const double overhead_ratio_own = seconds_per_iteration / (convolutions_per_iteration * solver_convolution_seconds);
-    // the reference's buffer and kernel are not the solver's memory
-    const long long reference_bytes = static_cast<long long>(complex_count * (sizeof(fftw_complex) + sizeof(double)));
+        cpu_seconds_per_iteration / (convolutions_per_iteration * cold_run.fft_convolution_cpu_seconds);
+    const double overhead_ratio_own =
+        seconds_per_iteration / (convolutions_per_iteration * cold_run.solver_convolution_seconds);
 
-    // the textbook loop on the same surface, tolerance, plans and kernel
-    PlainResult plain;
-    double plain_seconds = 0.0, plain_cpu_seconds = 0.0, plain_difference = -1.0;
-    if (!options.flag("no-plain")) {
-        Field plain_pressure = grid.zeros();
-        start = now_seconds();
-        cpu_start = cpu_seconds();
-        plain = plain_polonsky_keer(convolution, solver.normal_kernel(), separation, settings.load / grid.cell_area(),
-                                    tolerance, settings.max_iterations, plain_pressure);
-        plain_seconds = now_seconds() - start;
-        plain_cpu_seconds = cpu_seconds() - cpu_start;
-        plain_difference = (plain_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
-    }
-    // the same loop preconditioned, cold and warm (1 % step from its converged pressure)
-    PlainResult preconditioned, preconditioned_warm;
-    double preconditioned_seconds = 0.0, preconditioned_difference = -1.0;
-    if (!options.flag("no-plain")) {
-        const double composite = steel.composite_modulus();
-        const double smallest_k = 2.0 * std::numbers::pi / (convolution.padded_nx() * grid.dx);
-        const KernelSpectrum inverse = convolution.spectrum_from_frequency([&](double kx, double ky) {
-            return std::complex<double>(0.5 * composite * std::max(std::hypot(kx, ky), smallest_k), 0.0);
-        });
-        Field preconditioned_pressure = grid.zeros();
-        start = now_seconds();
-        preconditioned = plain_polonsky_keer(convolution, solver.normal_kernel(), separation,
-                                             settings.load / grid.cell_area(), tolerance, settings.max_iterations,
-                                             preconditioned_pressure, &inverse);
-        preconditioned_seconds = now_seconds() - start;
-        preconditioned_difference = (preconditioned_pressure - pressure).abs().maxCoeff() / pressure.maxCoeff();
-        preconditioned_warm = plain_polonsky_keer(convolution, solver.normal_kernel(), separation,
-                                                  1.01 * settings.load / grid.cell_area(), tolerance,
-                                                  settings.max_iterations, preconditioned_pressure, &inverse, true);
-    }
-
-    std::string coarse_to_fine = "null";
-    if (options.flag("coarse-to-fine") && n % 2 == 0) {
-        // solve on the twice coarser grid, inject the pressure, warm-start the fine solve
-        start = now_seconds();
-        Grid coarse_grid = grid;
-        coarse_grid.nx = coarse_grid.ny = n / 2;
-        coarse_grid.dx = coarse_grid.dy = 2.0 * grid.dx;
-        PolonskyKeerSolver coarse_solver(coarse_grid, steel);
-        const double coarse_setup = now_seconds() - start;
-        start = now_seconds();
-        Field coarse_separation = coarsen(separation);
-        coarse_separation -= coarse_separation.minCoeff();
-        Field coarse_pressure = coarse_grid.zeros();
-        const ContactResult coarse = coarse_solver.solve(coarse_separation, settings, coarse_pressure);
-        Field guess(n, n);
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j) guess(i, j) = coarse_pressure(i / 2, j / 2);
-        ContactSettings fine_settings = settings;
-        fine_settings.warm_start = true;
-        const ContactResult fine = solver.solve(separation, fine_settings, guess);
-        const double total = now_seconds() - start;
-        char text[512];
-        std::snprintf(text, sizeof text,
-                      "{\"coarse_iterations\": %d, \"fine_iterations\": %d, \"seconds\": %.6g, "
-                      "\"coarse_setup_seconds\": %.6g, \"converged\": %s}",
-                      coarse.iterations, fine.iterations, total, coarse_setup, fine.converged ? "true" : "false");
-        coarse_to_fine = text;
-    }
+    const ReferenceRuns reference =
+        options.flag("no-plain") ? ReferenceRuns{} : reference_runs(solver, separation, settings, pressure);
+    const std::string coarse_json = options.flag("coarse-to-fine") && n % 2 == 0
+                                        ? coarse_to_fine(solver, separation, settings, steel)
+                                        : std::string("null");
 
     std::error_code ignored;
     std::filesystem::create_directories(std::filesystem::path(wisdom).parent_path(), ignored);
@@ -371,15 +332,18 @@ int bench_contact(const tribosim::bench::Options& options) {
         "\"preconditioned_warm_start_iterations\": %d, "
         "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
         n, threads, tolerance, cold.converged ? "true" : "false", settings.preconditioned ? "true" : "false", restart ? "restart" : "polak_ribiere", cold.iterations, cold.residual, seconds,
-        seconds_per_iteration, convolutions_per_iteration, fft_convolution_seconds, fft_convolution_min_seconds,
-        overhead_ratio, solver_convolution_seconds, overhead_ratio_own, solve_cpu_seconds,
-        cpu_seconds_per_iteration, fft_convolution_cpu_seconds, overhead_ratio_cpu, setup_seconds,
-        peak_memory, baseline_memory, static_cast<double>(peak_memory - baseline_memory - reference_bytes) / grid.size(),
-        static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds, plain.iterations,
-        plain.converged ? "true" : "false", plain_seconds, plain_cpu_seconds, plain.convolutions, plain_difference,
-        preconditioned.iterations, preconditioned.converged ? "true" : "false", preconditioned.convolutions,
-        preconditioned_seconds, preconditioned_difference, preconditioned_warm.iterations,
-        wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false", coarse_to_fine.c_str());
+        seconds_per_iteration, convolutions_per_iteration, cold_run.fft_convolution_seconds,
+        cold_run.fft_convolution_min_seconds, overhead_ratio, cold_run.solver_convolution_seconds, overhead_ratio_own,
+        cold_run.cpu_seconds, cpu_seconds_per_iteration, cold_run.fft_convolution_cpu_seconds, overhead_ratio_cpu,
+        setup_seconds, peak_memory, baseline_memory,
+        static_cast<double>(peak_memory - baseline_memory - cold_run.reference_bytes) / grid.size(),
+        static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds,
+        reference.plain.iterations, reference.plain.converged ? "true" : "false", reference.plain_seconds,
+        reference.plain_cpu_seconds, reference.plain.convolutions, reference.plain_difference,
+        reference.preconditioned.iterations, reference.preconditioned.converged ? "true" : "false",
+        reference.preconditioned.convolutions, reference.preconditioned_seconds, reference.preconditioned_difference,
+        reference.preconditioned_warm.iterations, wisdom_loaded ? "true" : "false", wisdom_saved ? "true" : "false",
+        coarse_json.c_str());
     return cold.converged ? 0 : 3;
 }
 
