@@ -50,6 +50,92 @@ double median_seconds(int repeats, Work&& work) {
     return times[times.size() / 2];
 }
 
+// accuracy of the kernel against the quadrature tolerance (reference: tolerance 1e-13) on a
+// 64 x 64 grid, for a stationary body, cell Peclet numbers V h / (2 kappa) of 0.5 and 50,
+// and a short heating time (Fourier number 0.01 of one cell); "estimate_max" is the
+// Kronrod-minus-Gauss estimate, i.e. the error of the embedded 7-point Gauss rule
+std::string kernel_accuracy_json(double h) {
+    std::string accuracy = "[";
+    const Grid small{64, 64, h, h, Boundary::non_periodic};
+    struct Case {
+        const char* name;
+        HeatedBody body;
+    };
+    const Case cases[] = {
+        {"stationary", HeatedBody{0.0, kSteelConductivity, kSteelDiffusivity}},
+        {"cell_peclet_0.5", HeatedBody{2.0 * kSteelDiffusivity * 0.5 / h, kSteelConductivity, kSteelDiffusivity}},
+        {"cell_peclet_50", HeatedBody{2.0 * kSteelDiffusivity * 50.0 / h, kSteelConductivity, kSteelDiffusivity}},
+        {"fourier_0.01", HeatedBody{0.0, kSteelConductivity, kSteelDiffusivity, 0.01 * h * h / kSteelDiffusivity}},
+    };
+    bool first = true;
+    for (const Case& c : cases) {
+        const MovingHeatSourceKernel reference(small, c.body, {1e-13});
+        for (double t : {1e-4, 1e-6, 1e-8, 1e-10}) {
+            const double begin = now_seconds();
+            const MovingHeatSourceKernel kernel(small, c.body, {t});
+            const double seconds = now_seconds() - begin;
+            double worst = 0.0, sum_error = 0.0, sum = 0.0;
+            for (int di = -63; di <= 63; ++di)
+                for (int dj = -63; dj <= 63; ++dj) {
+                    const double e = std::abs(kernel.coefficient(di, dj) - reference.coefficient(di, dj));
+                    worst = std::max(worst, e);
+                    sum_error += e;
+                    sum += reference.coefficient(di, dj);
+                }
+            char line[400];
+            std::snprintf(line, sizeof line,
+                          "%s{\"case\": \"%s\", \"tolerance\": %.1e, \"panels\": %d, \"nodes\": %d, "
+                          "\"build_s\": %.4g, \"max_error_rel_self\": %.3e, \"sum_error_rel_sum\": %.3e, "
+                          "\"estimate_max\": %.3e}",
+                          first ? "" : ",\n   ", c.name, t, kernel.panels(), kernel.nodes(), seconds,
+                          worst / reference.self_coefficient(), sum_error / sum, kernel.max_error_estimate());
+            accuracy += line;
+            first = false;
+        }
+    }
+    accuracy += "]";
+    return accuracy;
+}
+
+// maximum temperature of a uniform square (Pe = V l / (2 kappa) = 5) against grid size;
+// reference: the whole square as one source, maximised along the centreline
+std::string grid_accuracy_json(const KernelQuadrature& quadrature) {
+    std::string grids = "[";
+    const double l = 10e-6, square_speed = 2.0 * kSteelDiffusivity * 5.0 / l;
+    const HeatedBody body{square_speed, kSteelConductivity, kSteelDiffusivity};
+    double low = -l, high = l;  // golden-section maximum of the continuous temperature
+    auto f = [&](double x) { return rectangle_surface_temperature(x, 0.0, l, l, body, 1e-12); };
+    for (int k = 0; k < 100; ++k) {
+        const double a = low + 0.382 * (high - low), b = low + 0.618 * (high - low);
+        if (f(a) > f(b))
+            high = b;
+        else
+            low = a;
+    }
+    const double exact = f(0.5 * (low + high));
+    bool first = true;
+    for (int cells : {5, 11, 21, 41, 81}) {
+        const int points = cells + 2 * (cells / 2 + 1);
+        const double dx = 2.0 * l / cells;
+        const Grid square_grid{points, points, dx, dx, Boundary::non_periodic};
+        const double begin = now_seconds();
+        FlashTemperature solver(square_grid);
+        Field q = square_grid.zeros(), out;
+        const int offset = (points - cells) / 2;
+        q.block(offset, offset, cells, cells).setConstant(1.0);
+        solver.temperature_rise(body, quadrature, q, out);
+        const double seconds = now_seconds() - begin;
+        char line[300];
+        std::snprintf(line, sizeof line,
+                      "%s{\"cells_across\": %d, \"grid\": %d, \"max_error\": %.3e, \"seconds\": %.4g}",
+                      first ? "" : ",\n   ", cells, points, out.maxCoeff() / exact - 1.0, seconds);
+        grids += line;
+        first = false;
+    }
+    grids += "]";
+    return grids;
+}
+
 int bench_thermal(const tribosim::bench::Options& options) {
     const int n = static_cast<int>(options.integer("size", 128));
     const double tolerance = options.number("tolerance", 1e-8);
@@ -105,89 +191,8 @@ int bench_thermal(const tribosim::bench::Options& options) {
     const double local_warm_seconds =
         median_seconds(repeats, [&] { local_result = flash.solve(ball, plate, source, contact, local_options, t1, t2, phi); });
 
-    // accuracy of the kernel against the quadrature tolerance (reference: tolerance 1e-13) on a
-    // 64 x 64 grid, for a stationary body, cell Peclet numbers V h / (2 kappa) of 0.5 and 50,
-    // and a short heating time (Fourier number 0.01 of one cell); "estimate_max" is the
-    // Kronrod-minus-Gauss estimate, i.e. the error of the embedded 7-point Gauss rule
-    std::string accuracy = "[";
-    {
-        const Grid small{64, 64, h, h, Boundary::non_periodic};
-        struct Case {
-            const char* name;
-            HeatedBody body;
-        };
-        const Case cases[] = {
-            {"stationary", HeatedBody{0.0, kSteelConductivity, kSteelDiffusivity}},
-            {"cell_peclet_0.5", HeatedBody{2.0 * kSteelDiffusivity * 0.5 / h, kSteelConductivity, kSteelDiffusivity}},
-            {"cell_peclet_50", HeatedBody{2.0 * kSteelDiffusivity * 50.0 / h, kSteelConductivity, kSteelDiffusivity}},
-            {"fourier_0.01", HeatedBody{0.0, kSteelConductivity, kSteelDiffusivity, 0.01 * h * h / kSteelDiffusivity}},
-        };
-        bool first = true;
-        for (const Case& c : cases) {
-            const MovingHeatSourceKernel reference(small, c.body, {1e-13});
-            for (double t : {1e-4, 1e-6, 1e-8, 1e-10}) {
-                const double begin = now_seconds();
-                const MovingHeatSourceKernel kernel(small, c.body, {t});
-                const double seconds = now_seconds() - begin;
-                double worst = 0.0, sum_error = 0.0, sum = 0.0;
-                for (int di = -63; di <= 63; ++di)
-                    for (int dj = -63; dj <= 63; ++dj) {
-                        const double e = std::abs(kernel.coefficient(di, dj) - reference.coefficient(di, dj));
-                        worst = std::max(worst, e);
-                        sum_error += e;
-                        sum += reference.coefficient(di, dj);
-                    }
-                char line[400];
-                std::snprintf(line, sizeof line,
-                              "%s{\"case\": \"%s\", \"tolerance\": %.1e, \"panels\": %d, \"nodes\": %d, "
-                              "\"build_s\": %.4g, \"max_error_rel_self\": %.3e, \"sum_error_rel_sum\": %.3e, "
-                              "\"estimate_max\": %.3e}",
-                              first ? "" : ",\n   ", c.name, t, kernel.panels(), kernel.nodes(), seconds,
-                              worst / reference.self_coefficient(), sum_error / sum, kernel.max_error_estimate());
-                accuracy += line;
-                first = false;
-            }
-        }
-    }
-    accuracy += "]";
-
-    // maximum temperature of a uniform square (Pe = V l / (2 kappa) = 5) against grid size;
-    // reference: the whole square as one source, maximised along the centreline
-    std::string grids = "[";
-    {
-        const double l = 10e-6, square_speed = 2.0 * kSteelDiffusivity * 5.0 / l;
-        const HeatedBody body{square_speed, kSteelConductivity, kSteelDiffusivity};
-        double low = -l, high = l;  // golden-section maximum of the continuous temperature
-        auto f = [&](double x) { return rectangle_surface_temperature(x, 0.0, l, l, body, 1e-12); };
-        for (int k = 0; k < 100; ++k) {
-            const double a = low + 0.382 * (high - low), b = low + 0.618 * (high - low);
-            if (f(a) > f(b))
-                high = b;
-            else
-                low = a;
-        }
-        const double exact = f(0.5 * (low + high));
-        bool first = true;
-        for (int cells : {5, 11, 21, 41, 81}) {
-            const int points = cells + 2 * (cells / 2 + 1);
-            const double dx = 2.0 * l / cells;
-            const Grid square_grid{points, points, dx, dx, Boundary::non_periodic};
-            const double begin = now_seconds();
-            FlashTemperature solver(square_grid);
-            Field q = square_grid.zeros(), out;
-            const int offset = (points - cells) / 2;
-            q.block(offset, offset, cells, cells).setConstant(1.0);
-            solver.temperature_rise(body, quadrature, q, out);
-            const double seconds = now_seconds() - begin;
-            char line[300];
-            std::snprintf(line, sizeof line,
-                          "%s{\"cells_across\": %d, \"grid\": %d, \"max_error\": %.3e, \"seconds\": %.4g}",
-                          first ? "" : ",\n   ", cells, points, out.maxCoeff() / exact - 1.0, seconds);
-            grids += line;
-            first = false;
-        }
-    }
-    grids += "]";
+    const std::string accuracy = kernel_accuracy_json(h);
+    const std::string grids = grid_accuracy_json(quadrature);
 
     std::printf(
         "{\"benchmark\": \"thermal\", \"size\": %d, \"quadrature_tolerance\": %.1e, \"peclet_plate\": 5,\n"
