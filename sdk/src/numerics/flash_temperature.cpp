@@ -121,132 +121,150 @@ FlashResult FlashTemperature::solve(const FlashBody& body1, const FlashBody& bod
         temperature2.setConstant(body2.bulk_temperature);
         return result;
     }
-
+    const PartitionCase problem{body1, body2, heat_flux, entry1, entry2, total_heat};
+    Temperatures out{temperature1, temperature2, partition_factor};
     switch (options.partition) {
+        case HeatPartition::global:
+            solve_global(problem, out, result);
+            return result;
+        case HeatPartition::local:
+            solve_local(problem, options, out, result);
+            return result;
         case HeatPartition::body1:
-        case HeatPartition::body2: {
-            const double factor = options.partition == HeatPartition::body1 ? 1.0 : 0.0;
-            for (Eigen::Index node : contact_nodes_) {
-                flux1_.data()[node] = factor * heat_flux.data()[node];
-                flux2_.data()[node] = (1.0 - factor) * heat_flux.data()[node];
-                partition_factor.data()[node] = factor;
-            }
+        case HeatPartition::body2:
             break;
-        }
-        case HeatPartition::global: {
-            // flux on the contact only, then both rises once; f is the root of the monotone
-            // piecewise-linear h(f) = max_C(T1b + f rise1) - max_C(T2b + (1 - f) rise2)
-            scatter_.setZero();
-            for (Eigen::Index node : contact_nodes_) scatter_.data()[node] = heat_flux.data()[node];
-            convolution_.apply(entry1.spectrum, scatter_, rise1_);
-            convolution_.apply(entry2.spectrum, scatter_, rise2_);
-            auto mismatch = [&](double f) {
-                return max_over(contact_nodes_, rise1_, body1.bulk_temperature, f) -
-                       max_over(contact_nodes_, rise2_, body2.bulk_temperature, 1.0 - f);
-            };
-            const double scale = std::max({rise1_.abs().maxCoeff(), rise2_.abs().maxCoeff(),
-                                           std::abs(body1.bulk_temperature - body2.bulk_temperature)});
-            double factor = 0.0;
-            if (rise1_.abs().maxCoeff() == 0.0 && rise2_.abs().maxCoeff() == 0.0) {
-                factor = 0.0;  // no heat: the partition is undefined, nothing is partitioned
-            } else {
-                double low = 0.0, high = 1.0, width = 1.0;
-                int expansions = 0;
-                while (mismatch(low) > 0.0 && expansions++ < 200) low -= (width *= 2.0);
-                while (mismatch(high) < 0.0 && expansions++ < 200) high += (width *= 2.0);
-                if (mismatch(low) > 0.0 || mismatch(high) < 0.0) {
-                    throw ConvergenceError("global partition: no factor balances the maximum temperatures",
-                                           expansions, std::abs(mismatch(0.5)) / scale);
-                }
-                for (result.iterations = 0; result.iterations < 200; ++result.iterations) {
-                    const double middle = 0.5 * (low + high);
-                    if (middle <= low || middle >= high) break;
-                    (mismatch(middle) < 0.0 ? low : high) = middle;
-                }
-                factor = 0.5 * (low + high);
-                result.residual = std::abs(mismatch(factor)) / scale;
-            }
-            for (Eigen::Index node : contact_nodes_) {
-                flux1_.data()[node] = factor * heat_flux.data()[node];
-                flux2_.data()[node] = (1.0 - factor) * heat_flux.data()[node];
-                partition_factor.data()[node] = factor;
-            }
-            temperature1 = body1.bulk_temperature + factor * rise1_;
-            temperature2 = body2.bulk_temperature + (1.0 - factor) * rise2_;
-            result.heat_to_body1 = factor * total_heat;
-            result.heat_to_body2 = (1.0 - factor) * total_heat;
-            result.partition_to_body1 = total_heat != 0.0 ? factor : 0.0;
-            return result;
-        }
-        case HeatPartition::local: {
-            const KernelSpectrum& combined = combined_spectrum(entry1, entry2, result.kernel_seconds);
-            const Eigen::Index unknowns = static_cast<Eigen::Index>(contact_nodes_.size());
-            rhs_.resize(unknowns);
-            unknown_.resize(unknowns);
-            // right-hand side M2 q + (T2b - T1b) on the contact
-            scatter_.setZero();
-            for (Eigen::Index node : contact_nodes_) scatter_.data()[node] = heat_flux.data()[node];
-            convolution_.apply(entry2.spectrum, scatter_, rise2_);
-            const double bulk_difference = body2.bulk_temperature - body1.bulk_temperature;
-            const double self1 = entry1.kernel->self_coefficient(), self2 = entry2.kernel->self_coefficient();
-            for (Eigen::Index k = 0; k < unknowns; ++k) {
-                const Eigen::Index node = contact_nodes_[k];
-                rhs_[k] = rise2_.data()[node] + bulk_difference;
-                // warm start from the previous partition where it exists, else the local
-                // split of two isolated cells
-                const double previous = previous_factor_.data()[node];
-                const double guess = std::isfinite(previous) ? previous : self2 / (self1 + self2);
-                unknown_[k] = guess * heat_flux.data()[node];
-            }
-            scatter_.setZero();
-            LinearOperator apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
-                for (Eigen::Index k = 0; k < unknowns; ++k) scatter_.data()[contact_nodes_[k]] = in[k];
-                convolution_.apply(combined, scatter_, gathered_);
-                for (Eigen::Index k = 0; k < unknowns; ++k) out[k] = gathered_.data()[contact_nodes_[k]];
-            };
-            KrylovResult solved;
-            if (options.method == KrylovMethod::gmres) {
-                if (gmres_.restart() != options.restart) gmres_ = Gmres(options.restart);
-                solved = gmres_.solve(apply, rhs_, unknown_, options.krylov);
-            } else {
-                solved = bicgstab_.solve(apply, rhs_, unknown_, options.krylov);
-            }
-            result.iterations = solved.iterations;
-            result.residual = solved.residual;
-            result.converged = solved.converged;
-            double heat1 = 0.0;
-            for (Eigen::Index k = 0; k < unknowns; ++k) {
-                const Eigen::Index node = contact_nodes_[k];
-                const double q = heat_flux.data()[node];
-                flux1_.data()[node] = unknown_[k];
-                flux2_.data()[node] = q - unknown_[k];
-                partition_factor.data()[node] = q != 0.0 ? unknown_[k] / q : 0.0;
-                heat1 += unknown_[k];
-            }
-            heat1 *= grid_.cell_area();
-            result.heat_to_body1 = heat1;
-            result.heat_to_body2 = total_heat - heat1;
-            result.partition_to_body1 = total_heat != 0.0 ? heat1 / total_heat : 0.0;
-            previous_factor_.setConstant(std::numeric_limits<double>::quiet_NaN());
-            for (Eigen::Index node : contact_nodes_)
-                if (heat_flux.data()[node] != 0.0) previous_factor_.data()[node] = partition_factor.data()[node];
-            convolution_.apply(entry1.spectrum, flux1_, rise1_);
-            convolution_.apply(entry2.spectrum, flux2_, rise2_);
-            temperature1 = body1.bulk_temperature + rise1_;
-            temperature2 = body2.bulk_temperature + rise2_;
-            return result;
-        }
     }
-    // body1 / body2
+    // all heat into one body
+    const double factor = options.partition == HeatPartition::body1 ? 1.0 : 0.0;
+    split_heat(factor, heat_flux, partition_factor);
     convolution_.apply(entry1.spectrum, flux1_, rise1_);
     convolution_.apply(entry2.spectrum, flux2_, rise2_);
     temperature1 = body1.bulk_temperature + rise1_;
     temperature2 = body2.bulk_temperature + rise2_;
-    const double factor = options.partition == HeatPartition::body1 ? 1.0 : 0.0;
     result.heat_to_body1 = factor * total_heat;
     result.heat_to_body2 = (1.0 - factor) * total_heat;
     result.partition_to_body1 = total_heat != 0.0 ? factor : 0.0;
     return result;
+}
+
+void FlashTemperature::split_heat(double factor, const Field& heat_flux, Field& partition_factor) {
+    for (Eigen::Index node : contact_nodes_) {
+        flux1_.data()[node] = factor * heat_flux.data()[node];
+        flux2_.data()[node] = (1.0 - factor) * heat_flux.data()[node];
+        partition_factor.data()[node] = factor;
+    }
+}
+
+// Global partition: flux on the contact only, then both rises once; f is the root of the
+// monotone piecewise-linear h(f) = max_C(T1b + f rise1) - max_C(T2b + (1 - f) rise2).
+void FlashTemperature::solve_global(const PartitionCase& problem, Temperatures& out, FlashResult& result) {
+    const FlashBody& body1 = problem.body1;
+    const FlashBody& body2 = problem.body2;
+    scatter_.setZero();
+    for (Eigen::Index node : contact_nodes_) scatter_.data()[node] = problem.heat_flux.data()[node];
+    convolution_.apply(problem.entry1.spectrum, scatter_, rise1_);
+    convolution_.apply(problem.entry2.spectrum, scatter_, rise2_);
+    auto mismatch = [&](double f) {
+        return max_over(contact_nodes_, rise1_, body1.bulk_temperature, f) -
+               max_over(contact_nodes_, rise2_, body2.bulk_temperature, 1.0 - f);
+    };
+    const double scale = std::max({rise1_.abs().maxCoeff(), rise2_.abs().maxCoeff(),
+                                   std::abs(body1.bulk_temperature - body2.bulk_temperature)});
+    double factor = 0.0;
+    if (rise1_.abs().maxCoeff() == 0.0 && rise2_.abs().maxCoeff() == 0.0) {
+        factor = 0.0;  // no heat: the partition is undefined, nothing is partitioned
+    } else {
+        double low = 0.0, high = 1.0, width = 1.0;
+        int expansions = 0;
+        while (mismatch(low) > 0.0 && expansions++ < 200) low -= (width *= 2.0);
+        while (mismatch(high) < 0.0 && expansions++ < 200) high += (width *= 2.0);
+        if (mismatch(low) > 0.0 || mismatch(high) < 0.0) {
+            throw ConvergenceError("global partition: no factor balances the maximum temperatures", expansions,
+                                   std::abs(mismatch(0.5)) / scale);
+        }
+        for (result.iterations = 0; result.iterations < 200; ++result.iterations) {
+            const double middle = 0.5 * (low + high);
+            if (middle <= low || middle >= high) break;
+            (mismatch(middle) < 0.0 ? low : high) = middle;
+        }
+        factor = 0.5 * (low + high);
+        result.residual = std::abs(mismatch(factor)) / scale;
+    }
+    split_heat(factor, problem.heat_flux, out.partition_factor);
+    out.temperature1 = body1.bulk_temperature + factor * rise1_;
+    out.temperature2 = body2.bulk_temperature + (1.0 - factor) * rise2_;
+    result.heat_to_body1 = factor * problem.total_heat;
+    result.heat_to_body2 = (1.0 - factor) * problem.total_heat;
+    result.partition_to_body1 = problem.total_heat != 0.0 ? factor : 0.0;
+}
+
+// Local partition: the flux into body 1 on the contact nodes such that both surface
+// temperatures agree node by node, (M1 + M2) q1 = M2 q + (T2b - T1b), by a Krylov solver.
+void FlashTemperature::solve_local(const PartitionCase& problem, const FlashOptions& options, Temperatures& out,
+                                   FlashResult& result) {
+    const Field& heat_flux = problem.heat_flux;
+    const KernelSpectrum& combined = combined_spectrum(problem.entry1, problem.entry2, result.kernel_seconds);
+    const Eigen::Index unknowns = static_cast<Eigen::Index>(contact_nodes_.size());
+    rhs_.resize(unknowns);
+    unknown_.resize(unknowns);
+    // right-hand side M2 q + (T2b - T1b) on the contact
+    scatter_.setZero();
+    for (Eigen::Index node : contact_nodes_) scatter_.data()[node] = heat_flux.data()[node];
+    convolution_.apply(problem.entry2.spectrum, scatter_, rise2_);
+    const double bulk_difference = problem.body2.bulk_temperature - problem.body1.bulk_temperature;
+    const double self1 = problem.entry1.kernel->self_coefficient(), self2 = problem.entry2.kernel->self_coefficient();
+    for (Eigen::Index k = 0; k < unknowns; ++k) {
+        const Eigen::Index node = contact_nodes_[k];
+        rhs_[k] = rise2_.data()[node] + bulk_difference;
+        // warm start from the previous partition where it exists, else the local split of two
+        // isolated cells
+        const double previous = previous_factor_.data()[node];
+        const double guess = std::isfinite(previous) ? previous : self2 / (self1 + self2);
+        unknown_[k] = guess * heat_flux.data()[node];
+    }
+    scatter_.setZero();
+    LinearOperator apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& result_vector) {
+        for (Eigen::Index k = 0; k < unknowns; ++k) scatter_.data()[contact_nodes_[k]] = in[k];
+        convolution_.apply(combined, scatter_, gathered_);
+        for (Eigen::Index k = 0; k < unknowns; ++k) result_vector[k] = gathered_.data()[contact_nodes_[k]];
+    };
+    KrylovResult solved;
+    if (options.method == KrylovMethod::gmres) {
+        if (gmres_.restart() != options.restart) gmres_ = Gmres(options.restart);
+        solved = gmres_.solve(apply, rhs_, unknown_, options.krylov);
+    } else {
+        solved = bicgstab_.solve(apply, rhs_, unknown_, options.krylov);
+    }
+    result.iterations = solved.iterations;
+    result.residual = solved.residual;
+    result.converged = solved.converged;
+    store_local_partition(problem, out, result);
+}
+
+// the fluxes, partition factors and temperatures of the solved local partition
+void FlashTemperature::store_local_partition(const PartitionCase& problem, Temperatures& out, FlashResult& result) {
+    const Field& heat_flux = problem.heat_flux;
+    const Eigen::Index unknowns = static_cast<Eigen::Index>(contact_nodes_.size());
+    double heat1 = 0.0;
+    for (Eigen::Index k = 0; k < unknowns; ++k) {
+        const Eigen::Index node = contact_nodes_[k];
+        const double q = heat_flux.data()[node];
+        flux1_.data()[node] = unknown_[k];
+        flux2_.data()[node] = q - unknown_[k];
+        out.partition_factor.data()[node] = q != 0.0 ? unknown_[k] / q : 0.0;
+        heat1 += unknown_[k];
+    }
+    heat1 *= grid_.cell_area();
+    result.heat_to_body1 = heat1;
+    result.heat_to_body2 = problem.total_heat - heat1;
+    result.partition_to_body1 = problem.total_heat != 0.0 ? heat1 / problem.total_heat : 0.0;
+    previous_factor_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    for (Eigen::Index node : contact_nodes_)
+        if (heat_flux.data()[node] != 0.0) previous_factor_.data()[node] = out.partition_factor.data()[node];
+    convolution_.apply(problem.entry1.spectrum, flux1_, rise1_);
+    convolution_.apply(problem.entry2.spectrum, flux2_, rise2_);
+    out.temperature1 = problem.body1.bulk_temperature + rise1_;
+    out.temperature2 = problem.body2.bulk_temperature + rise2_;
 }
 
 }  // namespace tribosim::numerics

@@ -137,6 +137,123 @@ std::vector<Span> initial_spans(double u_end, double farthest) {
     return spans;
 }
 
+// One panel of the u axis: the edge factors at its 15 nodes for every stored offset, and the
+// sums the adaptive refinement compares.
+struct Panel {
+    Span span;
+    Eigen::MatrixXd edge_x;     // E_x at (offset, node)
+    Eigen::MatrixXd edge_y;     // E_y at (|offset|, node)
+    Eigen::VectorXd weight;     // Kronrod weight x Jacobian x scale
+    double sum = 0.0;           // sum over all offsets of this panel's contribution
+    double self = 0.0;          // its contribution to the self coefficient
+    double error_max = 0.0;     // max over offsets of |Kronrod - Gauss|
+    double error_sum = 0.0;     // sum over offsets of |Kronrod - Gauss|
+    bool splittable = true;
+};
+
+// What the panels of one kernel share: the offsets in units of h, the two directions, how often
+// each |y offset| occurs, the self offset and the scale h / (4 K sqrt(pi)).
+struct PanelSampler {
+    const Eigen::VectorXd& xi;
+    const Eigen::VectorXd& eta;
+    const Eigen::VectorXd& multiplicity;
+    Direction along_x, along_y;
+    int self_x;
+    double scale;
+    Eigen::MatrixXd difference;  // work space: Kronrod minus Gauss at every offset
+
+    Panel evaluate(const Span& span) {
+        const ReferenceRule& r = rule();
+        const int count_x = static_cast<int>(xi.size()), count_y = static_cast<int>(eta.size());
+        Panel panel;
+        panel.span = span;
+        double u[kNodes], jacobian[kNodes];
+        span_nodes(span, u, jacobian);
+        panel.edge_x.resize(count_x, kNodes);
+        panel.edge_y.resize(count_y, kNodes);
+        panel.weight.resize(kNodes);
+        Eigen::VectorXd error_weight(kNodes);
+        for (int k = 0; k < kNodes; ++k) {
+            for (int i = 0; i < count_x; ++i) panel.edge_x(i, k) = cell_edge_difference(xi[i], u[k], along_x);
+            for (int j = 0; j < count_y; ++j) panel.edge_y(j, k) = cell_edge_difference(eta[j], u[k], along_y);
+            panel.weight[k] = r.kronrod[k] * jacobian[k] * scale;
+            error_weight[k] = (r.kronrod[k] - r.gauss[k]) * jacobian[k] * scale;
+        }
+        const Eigen::VectorXd column_sum_x = panel.edge_x.colwise().sum().transpose();
+        const Eigen::VectorXd column_sum_y = (panel.edge_y.transpose() * multiplicity);
+        panel.sum = (panel.weight.array() * column_sum_x.array() * column_sum_y.array()).sum();
+        panel.self = (panel.weight.array() * panel.edge_x.row(self_x).transpose().array() *
+                      panel.edge_y.row(0).transpose().array())
+                         .sum();
+        difference.noalias() = (panel.edge_x * error_weight.asDiagonal()) * panel.edge_y.transpose();
+        panel.error_max = difference.cwiseAbs().maxCoeff();
+        panel.error_sum = (difference.cwiseAbs() * multiplicity).sum();
+        panel.splittable = (span.b - span.a) > 1e-13 * std::max(1.0, std::abs(span.b));
+        return panel;
+    }
+};
+
+struct Refinement {
+    double max_error_estimate = 0.0;  // of the largest coefficient, relative to the self one
+    double sum_error_estimate = 0.0;  // of the sum, relative to it
+    bool reached_tolerance = false;
+};
+
+// Adaptive refinement: halve the panel with the largest error estimate until both estimates
+// meet the tolerance, the panel limit is reached or no panel can be split (rounding).
+Refinement refine(std::vector<Panel>& panels, PanelSampler& sampler, const KernelQuadrature& quadrature) {
+    Refinement refinement;
+    for (;;) {
+        double total_sum = 0.0, total_self = 0.0, error_max = 0.0, error_sum = 0.0;
+        for (const Panel& p : panels) {
+            total_sum += p.sum;
+            total_self += p.self;
+            error_max += p.error_max;
+            error_sum += p.error_sum;
+        }
+        refinement.max_error_estimate = error_max / total_self;
+        refinement.sum_error_estimate = error_sum / total_sum;
+        if (std::max(refinement.max_error_estimate, refinement.sum_error_estimate) <= quadrature.tolerance) {
+            refinement.reached_tolerance = true;
+            return refinement;
+        }
+        if (static_cast<int>(panels.size()) >= quadrature.max_panels) return refinement;
+        int worst = -1;
+        double worst_error = -1.0;
+        for (int p = 0; p < static_cast<int>(panels.size()); ++p) {
+            if (!panels[p].splittable) continue;
+            const double e = std::max(panels[p].error_max / total_self, panels[p].error_sum / total_sum);
+            if (e > worst_error) {
+                worst_error = e;
+                worst = p;
+            }
+        }
+        if (worst < 0) return refinement;  // rounding limit: no panel can be split further
+        const Span span = panels[worst].span;
+        const double middle = 0.5 * (span.a + span.b);
+        panels[worst] = sampler.evaluate({span.a, middle, span.reciprocal});
+        panels.push_back(sampler.evaluate({middle, span.b, span.reciprocal}));
+    }
+}
+
+// The table: sum over panels of edge_x diag(weight) edge_y^T, in blocks of panels so that the
+// products run at matrix-multiply speed.
+Eigen::MatrixXd assemble_table(const std::vector<Panel>& panels, int count_x, int count_y) {
+    Eigen::MatrixXd table = Eigen::MatrixXd::Zero(count_x, count_y);
+    constexpr int block = 32;
+    for (std::size_t first = 0; first < panels.size(); first += block) {
+        const int count = static_cast<int>(std::min<std::size_t>(block, panels.size() - first));
+        Eigen::MatrixXd weighted_x(count_x, kNodes * count), stacked_y(count_y, kNodes * count);
+        for (int p = 0; p < count; ++p) {
+            const Panel& panel = panels[first + p];
+            weighted_x.middleCols(kNodes * p, kNodes) = panel.edge_x * panel.weight.asDiagonal();
+            stacked_y.middleCols(kNodes * p, kNodes) = panel.edge_y;
+        }
+        table.noalias() += weighted_x * stacked_y.transpose();
+    }
+    return table;
+}
+
 void check_body(const HeatedBody& body) {
     if (!(body.conductivity > 0.0) || !std::isfinite(body.conductivity))
         throw std::invalid_argument("moving heat source: conductivity must be positive");
@@ -204,96 +321,16 @@ MovingHeatSourceKernel::MovingHeatSourceKernel(const Grid& grid, const HeatedBod
     const double farthest = std::max(xi.cwiseAbs().maxCoeff(), eta.maxCoeff());
     const double scale = h / (4.0 * body.conductivity * std::sqrt(std::numbers::pi));
 
-    struct Panel {
-        Span span;
-        Eigen::MatrixXd edge_x;     // E_x at (offset, node)
-        Eigen::MatrixXd edge_y;     // E_y at (|offset|, node)
-        Eigen::VectorXd weight;     // Kronrod weight x Jacobian x scale
-        double sum = 0.0;           // sum over all offsets of this panel's contribution
-        double self = 0.0;          // its contribution to the self coefficient
-        double error_max = 0.0;     // max over offsets of |Kronrod - Gauss|
-        double error_sum = 0.0;     // sum over offsets of |Kronrod - Gauss|
-        bool splittable = true;
-    };
-    const ReferenceRule& r = rule();
-    Eigen::MatrixXd difference(count_x_, count_y_);
-    auto evaluate = [&](const Span& span) {
-        Panel panel;
-        panel.span = span;
-        double u[kNodes], jacobian[kNodes];
-        span_nodes(span, u, jacobian);
-        panel.edge_x.resize(count_x_, kNodes);
-        panel.edge_y.resize(count_y_, kNodes);
-        panel.weight.resize(kNodes);
-        Eigen::VectorXd error_weight(kNodes);
-        for (int k = 0; k < kNodes; ++k) {
-            for (int i = 0; i < count_x_; ++i) panel.edge_x(i, k) = cell_edge_difference(xi[i], u[k], along_x);
-            for (int j = 0; j < count_y_; ++j) panel.edge_y(j, k) = cell_edge_difference(eta[j], u[k], along_y);
-            panel.weight[k] = r.kronrod[k] * jacobian[k] * scale;
-            error_weight[k] = (r.kronrod[k] - r.gauss[k]) * jacobian[k] * scale;
-        }
-        const Eigen::VectorXd column_sum_x = panel.edge_x.colwise().sum().transpose();
-        const Eigen::VectorXd column_sum_y = (panel.edge_y.transpose() * multiplicity);
-        panel.sum = (panel.weight.array() * column_sum_x.array() * column_sum_y.array()).sum();
-        panel.self = (panel.weight.array() * panel.edge_x.row(self_x).transpose().array() *
-                      panel.edge_y.row(0).transpose().array())
-                         .sum();
-        difference.noalias() = (panel.edge_x * error_weight.asDiagonal()) * panel.edge_y.transpose();
-        panel.error_max = difference.cwiseAbs().maxCoeff();
-        panel.error_sum = (difference.cwiseAbs() * multiplicity).sum();
-        panel.splittable = (span.b - span.a) > 1e-13 * std::max(1.0, std::abs(span.b));
-        return panel;
-    };
-
+    PanelSampler sampler{xi, eta, multiplicity, along_x, along_y, self_x, scale,
+                         Eigen::MatrixXd(count_x_, count_y_)};
     std::vector<Panel> panels;
-    for (const Span& span : initial_spans(u_end, farthest)) panels.push_back(evaluate(span));
-    for (;;) {
-        double total_sum = 0.0, total_self = 0.0, error_max = 0.0, error_sum = 0.0;
-        for (const Panel& p : panels) {
-            total_sum += p.sum;
-            total_self += p.self;
-            error_max += p.error_max;
-            error_sum += p.error_sum;
-        }
-        max_error_estimate_ = error_max / total_self;
-        sum_error_estimate_ = error_sum / total_sum;
-        if (std::max(max_error_estimate_, sum_error_estimate_) <= quadrature.tolerance) {
-            reached_tolerance_ = true;
-            break;
-        }
-        if (static_cast<int>(panels.size()) >= quadrature.max_panels) break;
-        int worst = -1;
-        double worst_error = -1.0;
-        for (int p = 0; p < static_cast<int>(panels.size()); ++p) {
-            if (!panels[p].splittable) continue;
-            const double e = std::max(panels[p].error_max / total_self, panels[p].error_sum / total_sum);
-            if (e > worst_error) {
-                worst_error = e;
-                worst = p;
-            }
-        }
-        if (worst < 0) break;  // rounding limit: no panel can be split further
-        const Span span = panels[worst].span;
-        const double middle = 0.5 * (span.a + span.b);
-        panels[worst] = evaluate({span.a, middle, span.reciprocal});
-        panels.push_back(evaluate({middle, span.b, span.reciprocal}));
-    }
+    for (const Span& span : initial_spans(u_end, farthest)) panels.push_back(sampler.evaluate(span));
+    const Refinement refinement = refine(panels, sampler, quadrature);
+    max_error_estimate_ = refinement.max_error_estimate;
+    sum_error_estimate_ = refinement.sum_error_estimate;
+    reached_tolerance_ = refinement.reached_tolerance;
     panels_ = static_cast<int>(panels.size());
-
-    // The table: sum over panels of edge_x diag(weight) edge_y^T, in blocks of panels so that
-    // the products run at matrix-multiply speed.
-    table_ = Eigen::MatrixXd::Zero(count_x_, count_y_);
-    constexpr int block = 32;
-    for (std::size_t first = 0; first < panels.size(); first += block) {
-        const int count = static_cast<int>(std::min<std::size_t>(block, panels.size() - first));
-        Eigen::MatrixXd weighted_x(count_x_, kNodes * count), stacked_y(count_y_, kNodes * count);
-        for (int p = 0; p < count; ++p) {
-            const Panel& panel = panels[first + p];
-            weighted_x.middleCols(kNodes * p, kNodes) = panel.edge_x * panel.weight.asDiagonal();
-            stacked_y.middleCols(kNodes * p, kNodes) = panel.edge_y;
-        }
-        table_.noalias() += weighted_x * stacked_y.transpose();
-    }
+    table_ = assemble_table(panels, count_x_, count_y_);
     build_seconds_ = elapsed_since(start);
 }
 

@@ -82,6 +82,26 @@ private:
     struct Entry;
     const Entry& entry(const HeatedBody& body, const KernelQuadrature& quadrature, double& seconds);
     const KernelSpectrum& combined_spectrum(const Entry& first, const Entry& second, double& seconds);
+    // one solve's bodies, heat and kernels, and its outputs
+    struct PartitionCase {
+        const FlashBody& body1;
+        const FlashBody& body2;
+        const Field& heat_flux;
+        const Entry& entry1;
+        const Entry& entry2;
+        double total_heat;
+    };
+    struct Temperatures {
+        Field& temperature1;
+        Field& temperature2;
+        Field& partition_factor;
+    };
+    // the flux split by one factor on the contact nodes
+    void split_heat(double factor, const Field& heat_flux, Field& partition_factor);
+    void solve_global(const PartitionCase& problem, Temperatures& out, FlashResult& result);
+    void solve_local(const PartitionCase& problem, const FlashOptions& options, Temperatures& out,
+                     FlashResult& result);
+    void store_local_partition(const PartitionCase& problem, Temperatures& out, FlashResult& result);
 
     Grid grid_;
     std::size_t capacity_;
