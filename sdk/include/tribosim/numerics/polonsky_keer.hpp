@@ -38,10 +38,10 @@ struct ContactSettings {
     bool warm_start = false;   // start from the pressure passed in (else uniform / interference)
     // Precondition the conjugate gradient with the inverse of the Boussinesq operator,
     // M = E* |k| / 2 in Fourier space, applied to the free-set gap (Vollebregt 2014, J. Comput.
-    // Phys. 257, 333-351): one more convolution per iteration, 3-5 times fewer iterations on
-    // rough surfaces. Same solution (same stopping rule). Under a hardness cap the plain
-    // iteration follows from the preconditioned result as a check (one iteration when the capped
-    // set is right), and takes over when the preconditioned one stalls.
+    // Phys. 257, 333-351): one more convolution per iteration for fewer iterations on rough
+    // surfaces (docs/performance.md). Same solution (same stopping rule). Under a hardness cap
+    // the plain iteration follows from the preconditioned result as a check, and takes over
+    // when the preconditioned one stalls.
     bool preconditioned = false;
     // How the conjugate direction is carried across a change of the contact set. restart:
     // steepest descent after every change (Polonsky & Keer 1999, B-8, the thesis algorithm).
@@ -49,7 +49,7 @@ struct ContactSettings {
     // Polak-Ribiere factor max(0, z.(r - r_old) / (z_old . r_old)) (the bound-constrained CG of
     // Vollebregt 2014, J. Optim. Theory Appl. 162, 931-953), which keeps the iteration from
     // restarting each time a few nodes enter; one more nx-by-ny field. Same solution (same
-    // stopping rule), 1.1-2.3 times fewer iterations on rough surfaces (docs/performance.md).
+    // stopping rule), fewer iterations on rough surfaces (docs/performance.md).
     enum class DirectionUpdate { restart, polak_ribiere };
     DirectionUpdate direction_update = DirectionUpdate::polak_ribiere;
     // Tangential traction q = mu p along x and its effect on the gap (influence.hpp).
