@@ -97,7 +97,8 @@ auto io_lists(Io& io) {
                                                       {"optional_reads", &io.optional_reads},
                                                       {"lagged_reads", &io.lagged_reads},
                                                       {"writes", &io.writes},
-                                                      {"adds", &io.adds}};
+                                                      {"adds", &io.adds},
+                                                      {"accumulates", &io.accumulates}};
 }
 
 Scene probe_scene(int nx, int ny, double spacing, const char* upper, const char* lower, double upper_speed,
