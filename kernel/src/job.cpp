@@ -6,6 +6,7 @@
 #include <ctime>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -33,9 +34,13 @@ std::string timestamp() {
     return buffer;
 }
 
-int exit_code_of(const std::string& status) {
-    if (status == "ok") return kExitOk;
-    if (status == "not_converged") return kExitNotConverged;
+int exit_code_of(RunStatus status) {
+    switch (status) {
+        case RunStatus::ok: return kExitOk;
+        case RunStatus::not_converged: return kExitNotConverged;
+        case RunStatus::bad_input: return kExitBadInput;
+        case RunStatus::failed: return kExitFailure;
+    }
     return kExitFailure;
 }
 
@@ -61,10 +66,62 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const fs::p
 }
 
 // The most severe outcome wins: failure, then bad input, then non-convergence.
-int combine_exit_codes(int code, const std::string& status) {
+int combine_exit_codes(int code, RunStatus status) {
     auto rank = [](int c) { return c == kExitFailure ? 3 : c == kExitBadInput ? 2 : c == kExitNotConverged ? 1 : 0; };
-    int other = status == "bad_input" ? int(kExitBadInput) : exit_code_of(status);
+    int other = exit_code_of(status);
     return rank(other) > rank(code) ? other : code;
+}
+
+// Progress of a single run on stderr: a bar on a terminal, a line every tenth otherwise.
+class ProgressPrinter final : public RunObserver {
+public:
+    explicit ProgressPrinter(int total) : enabled_(total > 1), tty_(isatty(2) != 0) {}
+    void increment_finished(int increment, int total, const Store&) override {
+        if (!enabled_) return;
+        const int done = increment + 1;
+        double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        double eta = elapsed / done * (total - done);
+        if (tty_) {
+            const int width = 30;
+            int filled = static_cast<int>(width * static_cast<double>(done) / total);
+            std::fprintf(stderr, "\r[%-*s] %d/%d  %.1f s elapsed, eta %.1f s%s", width,
+                         std::string(filled, '#').c_str(), done, total, elapsed, eta, done == total ? "\n" : "");
+            std::fflush(stderr);
+        } else {
+            int step = std::max(1, total / 10);
+            if (done % step == 0 || done == total)
+                std::fprintf(stderr, "increment %d/%d, %.1f s elapsed, eta %.1f s\n", done, total, elapsed, eta);
+        }
+    }
+
+private:
+    bool enabled_;
+    bool tty_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// The fields requested "every" increment, written after each increment.
+class FieldWriter final : public RunObserver {
+public:
+    FieldWriter(const Model& model, fs::path folder) : model_(model), folder_(std::move(folder)) {}
+    void increment_finished(int increment, int, const Store& store) override {
+        char suffix[16];
+        std::snprintf(suffix, sizeof suffix, "_%05d", increment);
+        write_fields(folder_ / "fields", model_, store, suffix, true);
+    }
+
+private:
+    const Model& model_;
+    fs::path folder_;
+};
+
+// Records in the log which plugin library and version each running node uses ("registry").
+void log_plugins(const Model& model, const spdlog::logger& parent) {
+    auto logger = child_logger("registry", parent);
+    for (const auto& node : model.nodes)
+        if (node.needed && node.instance)
+            logger->debug("{}: {} {} from {}", node.spec.id, node.spec.plugin, node.instance->plugin->info->version,
+                          node.instance->plugin->file.string());
 }
 
 // The scalars a sweep needs beyond the requested outputs.
@@ -82,15 +139,13 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     RunOptions options;
     options.stop_when_nonzero = stop_when_nonzero;
     options.logger = logger;
-    options.progress = progress;
     bool any_every = std::any_of(model.workflow.outputs.fields.begin(), model.workflow.outputs.fields.end(),
                                  [](const FieldRequest& r) { return r.every_increment; });
-    if (any_every)
-        options.on_increment = [&](int increment, const Store& s) {
-            char suffix[16];
-            std::snprintf(suffix, sizeof suffix, "_%05d", increment);
-            write_fields(folder / "fields", model, s, suffix, true);
-        };
+    FieldWriter field_writer(model, folder);
+    ProgressPrinter progress_printer(model.workflow.loop.increments);
+    if (any_every) options.observers.push_back(&field_writer);
+    if (progress) options.observers.push_back(&progress_printer);
+    log_plugins(model, *logger);
     for (const auto& node : model.nodes)
         if (!node.needed) logger->info("skipping node '{}': {}", node.spec.id, node.prune_reason);
     RunResult result = run_model(model, store, options);
@@ -115,7 +170,7 @@ void parallel_for(int count, int threads, const std::function<void(int)>& job) {
 }
 
 struct PointResult {
-    std::string status;
+    RunStatus status = RunStatus::ok;
     std::string message;
     std::map<std::string, double> scalars;
     double seconds = 0.0;
@@ -141,10 +196,10 @@ PointResult run_point(const Workflow& base, const std::vector<Override>& overrid
         point.scalars = result.scalars;
         point.seconds = result.seconds;
     } catch (const InputError& error) {
-        point.status = "bad_input";
+        point.status = RunStatus::bad_input;
         point.message = error.what();
     } catch (const std::exception& error) {
-        point.status = "failed";
+        point.status = RunStatus::failed;
         point.message = error.what();
     }
     return point;
@@ -204,7 +259,7 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
         std::snprintf(name, sizeof name, "point_%04d", index);
         points[index] = run_point(workflow, overrides, folder / "points" / name, registry, logger, name);
         std::lock_guard lock(print_mutex);
-        logger->info("sweep point {}/{} ({}): {} in {:.2f} s", ++done, count, name, points[index].status,
+        logger->info("sweep point {}/{} ({}): {} in {:.2f} s", ++done, count, name, to_string(points[index].status),
                      points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", name, points[index].message);
     });
@@ -219,7 +274,7 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
     for (int index = 0; index < count; ++index) {
         csv << index;
         for (std::size_t p = 0; p < paths.size(); ++p) csv << "," << value_text(values[p][combinations[index][p]]);
-        csv << "," << points[index].status << "," << format_double(points[index].seconds);
+        csv << "," << to_string(points[index].status) << "," << format_double(points[index].seconds);
         for (const auto& column : columns) {
             auto it = points[index].scalars.find(column);
             csv << "," << (it == points[index].scalars.end() ? "" : format_double(it->second));
@@ -231,119 +286,154 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
     return worst;
 }
 
-int run_bisection(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
-                  const std::shared_ptr<spdlog::logger>& logger) {
-    const json& bisect = workflow.sweep["bisect"];
-    const std::string path = bisect["path"].get<std::string>();
-    const std::string until = bisect["until"].get<std::string>();
-    const double resolution = bisect["resolution"].get<double>();
-    std::vector<std::string> over_paths;
-    std::vector<std::vector<json>> over_values;
-    if (workflow.sweep.contains("over"))
-        for (const auto& [p, list] : workflow.sweep["over"].items()) {
-            over_paths.push_back(p);
-            over_values.emplace_back(list.begin(), list.end());
-        }
-    if (over_paths.size() > 1) throw InputError("sweep.over", "bisection takes one 'over' path");
-    const int count = over_paths.empty() ? 1 : static_cast<int>(over_values[0].size());
+// A bisection of the transition value (sweep.bisect.path) per value of sweep.over: each line
+// brackets the value at which the criterion `until` first fails, to the resolution.
+class Bisection {
+public:
+    Bisection(const Workflow& workflow, const fs::path& folder, PluginRegistry& registry,
+              const std::shared_ptr<spdlog::logger>& logger)
+        : workflow_(workflow), bisect_(workflow.sweep["bisect"]), folder_(folder), registry_(registry),
+          logger_(logger), path_(bisect_["path"].get<std::string>()), until_(bisect_["until"].get<std::string>()),
+          resolution_(bisect_["resolution"].get<double>()) {
+        if (workflow.sweep.contains("over"))
+            for (const auto& [p, list] : workflow.sweep["over"].items()) {
+                over_paths_.push_back(p);
+                over_values_.emplace_back(list.begin(), list.end());
+            }
+        if (over_paths_.size() > 1) throw InputError("sweep.over", "bisection takes one 'over' path");
+        lines_.resize(over_paths_.empty() ? 1 : over_values_[0].size());
+        evaluations_csv_ << over_name() << "," << path_ << ",status,failed,seconds\n";
+    }
 
+    int run(int threads) {
+        parallel_for(static_cast<int>(lines_.size()), threads, [this](int index) { run_line(index); });
+        int worst = write_transition_csv();
+        write_diagram();
+        write_text(folder_ / "evaluations.csv", evaluations_csv_.str());
+        if (workflow_.sweep.contains("reference_points"))
+            write_json(folder_ / "reference_points.json", workflow_.sweep["reference_points"]);
+        return worst;
+    }
+
+private:
     struct Line {
         double low = 0, high = 0;
         bool failed_low = false, failed_high = false;
         int evaluations = 0;
         double seconds = 0;
-        std::string status = "ok";
+        RunStatus status = RunStatus::ok;
         std::string message;
+        bool bracketed() const { return !failed_low && failed_high; }
     };
-    std::vector<Line> lines(count);
-    std::ostringstream evaluations_csv;
-    std::mutex mutex;
-    evaluations_csv << (over_paths.empty() ? "over" : over_paths[0]) << "," << path << ",status,failed,seconds\n";
-    parallel_for(count, threads, [&](int index) {
-        Line& line = lines[index];
-        line.low = bisect["low"].get<double>();
-        line.high = bisect["high"].get<double>();
-        std::string over_text = over_paths.empty() ? "" : value_text(over_values[0][index]);
-        auto evaluate = [&](double value) -> std::optional<bool> {
-            std::vector<Override> overrides;
-            if (!over_paths.empty()) overrides.push_back({over_paths[0], over_values[0][index]});
-            overrides.push_back({path, value});
-            char name[64];
-            std::snprintf(name, sizeof name, "line_%02d/eval_%02d", index, line.evaluations);
-            // the criterion failed at any increment is a failed point: stop its loop there
-            PointResult point = run_point(workflow, overrides, folder / "points" / name, registry, logger, name, until);
-            ++line.evaluations;
-            line.seconds += point.seconds;
-            auto it = point.scalars.find(until);
-            bool failed = it != point.scalars.end() && it->second != 0.0;
-            {
-                std::lock_guard lock(mutex);
-                evaluations_csv << over_text << "," << format_double(value) << "," << point.status << ","
-                                << (failed ? 1 : 0) << "," << format_double(point.seconds) << "\n";
-                logger->info("bisection {}={} {}={}: {} ({}), {:.2f} s", over_paths.empty() ? "" : over_paths[0],
-                             over_text, path, format_double(value), failed ? "failed" : "passed", point.status,
-                             point.seconds);
-            }
-            if (point.status != "ok") {
-                line.status = point.status;
-                line.message = point.message;
-                return std::nullopt;
-            }
-            if (it == point.scalars.end()) {
-                line.status = "failed";
-                line.message = "scalar '" + until + "' was not produced";
-                return std::nullopt;
-            }
-            return failed;
-        };
-        auto low = evaluate(line.low);
+
+    std::string over_name() const { return over_paths_.empty() ? "over" : over_paths_[0]; }
+    std::string over_text(int index) const {
+        return over_paths_.empty() ? "" : value_text(over_values_[0][index]);
+    }
+
+    // Both ends first; a transition inside the range is then halved down to the resolution.
+    void run_line(int index) {
+        Line& line = lines_[index];
+        line.low = bisect_["low"].get<double>();
+        line.high = bisect_["high"].get<double>();
+        auto low = evaluate(index, line.low);
         if (!low) return;
         line.failed_low = *low;
         if (line.failed_low) return;  // transition below the range
-        auto high = evaluate(line.high);
+        auto high = evaluate(index, line.high);
         if (!high) return;
         line.failed_high = *high;
         if (!line.failed_high) return;  // no transition in the range
         // (relative slack: 2.6 - 2.5 must count as a resolution of 0.1)
-        while (line.high - line.low > resolution * (1.0 + 1e-9)) {
+        while (line.high - line.low > resolution_ * (1.0 + 1e-9)) {
             double middle = 0.5 * (line.low + line.high);
-            auto failed = evaluate(middle);
+            auto failed = evaluate(index, middle);
             if (!failed) return;
             (*failed ? line.high : line.low) = middle;
         }
-    });
-
-    std::ostringstream csv;
-    csv << (over_paths.empty() ? "over" : over_paths[0]) << ",transition," << path << "_low," << path
-        << "_high,bracketed,evaluations,seconds,status\n";
-    int worst = kExitOk;
-    for (int index = 0; index < count; ++index) {
-        const Line& line = lines[index];
-        bool bracketed = !line.failed_low && line.failed_high;
-        csv << (over_paths.empty() ? "" : value_text(over_values[0][index])) << ","
-            << (bracketed ? format_double(0.5 * (line.low + line.high)) : "") << "," << format_double(line.low) << ","
-            << format_double(line.high) << ","
-            << (bracketed ? "yes" : line.failed_low ? "below_low" : "above_high") << "," << line.evaluations << ","
-            << format_double(line.seconds) << "," << line.status << "\n";
-        if (line.status != "ok") {
-            logger->error("bisection line {}: {}", index, line.message);
-            worst = combine_exit_codes(worst, line.status);
-        }
     }
-    write_text(folder / "transition.csv", csv.str());
+
+    // One run at `value`: whether the criterion failed, or nothing when the run did not end ok.
+    std::optional<bool> evaluate(int index, double value) {
+        Line& line = lines_[index];
+        std::vector<Override> overrides;
+        if (!over_paths_.empty()) overrides.push_back({over_paths_[0], over_values_[0][index]});
+        overrides.push_back({path_, value});
+        char name[64];
+        std::snprintf(name, sizeof name, "line_%02d/eval_%02d", index, line.evaluations);
+        // the criterion failed at any increment is a failed point: stop its loop there
+        PointResult point = run_point(workflow_, overrides, folder_ / "points" / name, registry_, logger_, name, until_);
+        ++line.evaluations;
+        line.seconds += point.seconds;
+        auto it = point.scalars.find(until_);
+        bool failed = it != point.scalars.end() && it->second != 0.0;
+        record(index, value, point, failed);
+        if (point.status != RunStatus::ok) {
+            line.status = point.status;
+            line.message = point.message;
+            return std::nullopt;
+        }
+        if (it == point.scalars.end()) {
+            line.status = RunStatus::failed;
+            line.message = "scalar '" + until_ + "' was not produced";
+            return std::nullopt;
+        }
+        return failed;
+    }
+
+    void record(int index, double value, const PointResult& point, bool failed) {
+        std::lock_guard lock(mutex_);
+        evaluations_csv_ << over_text(index) << "," << format_double(value) << "," << to_string(point.status) << ","
+                         << (failed ? 1 : 0) << "," << format_double(point.seconds) << "\n";
+        logger_->info("bisection {}={} {}={}: {} ({}), {:.2f} s", over_paths_.empty() ? "" : over_paths_[0],
+                      over_text(index), path_, format_double(value), failed ? "failed" : "passed",
+                      to_string(point.status), point.seconds);
+    }
+
+    // transition.csv; returns the combined exit code of the lines.
+    int write_transition_csv() {
+        std::ostringstream csv;
+        csv << over_name() << ",transition," << path_ << "_low," << path_
+            << "_high,bracketed,evaluations,seconds,status\n";
+        int worst = kExitOk;
+        for (std::size_t index = 0; index < lines_.size(); ++index) {
+            const Line& line = lines_[index];
+            csv << over_text(static_cast<int>(index)) << ","
+                << (line.bracketed() ? format_double(0.5 * (line.low + line.high)) : "") << ","
+                << format_double(line.low) << "," << format_double(line.high) << ","
+                << (line.bracketed() ? "yes" : line.failed_low ? "below_low" : "above_high") << ","
+                << line.evaluations << "," << format_double(line.seconds) << "," << to_string(line.status) << "\n";
+            if (line.status != RunStatus::ok) {
+                logger_->error("bisection line {}: {}", index, line.message);
+                worst = combine_exit_codes(worst, line.status);
+            }
+        }
+        write_text(folder_ / "transition.csv", csv.str());
+        return worst;
+    }
 
     // The diagram: the over value (e.g. load) against the transition value (e.g. speed), with the
     // reference sets whose keys are the last parts of the two paths.
-    std::vector<DiagramPoint> diagram;
-    for (int index = 0; index < count; ++index) {
-        const Line& line = lines[index];
-        if (!over_paths.empty() && !line.failed_low && line.failed_high && over_values[0][index].is_number())
-            diagram.push_back({over_values[0][index].get<double>(), 0.5 * (line.low + line.high)});
+    void write_diagram() const {
+        std::vector<DiagramPoint> diagram;
+        for (std::size_t index = 0; index < lines_.size(); ++index) {
+            const Line& line = lines_[index];
+            if (!over_paths_.empty() && line.bracketed() && over_values_[0][index].is_number())
+                diagram.push_back({over_values_[0][index].get<double>(), 0.5 * (line.low + line.high)});
+        }
+        auto references = reference_sets();
+        if (diagram.empty() && references.empty()) return;
+        std::filesystem::create_directories(folder_ / "figures");
+        write_transition_svg(folder_ / "figures" / "transition.svg",
+                             workflow_.resolved.value("description", std::string("transition diagram")).substr(0, 80),
+                             diagram, references);
     }
-    std::vector<std::pair<std::string, std::vector<DiagramPoint>>> references;
-    if (!over_paths.empty() && workflow.sweep.contains("reference_points")) {
-        const std::string over_key = split_path(over_paths[0]).back(), value_key = split_path(path).back();
-        json sets = workflow.sweep["reference_points"];
+
+    std::vector<std::pair<std::string, std::vector<DiagramPoint>>> reference_sets() const {
+        std::vector<std::pair<std::string, std::vector<DiagramPoint>>> references;
+        if (over_paths_.empty() || !workflow_.sweep.contains("reference_points")) return references;
+        const std::string over_key = split_path(over_paths_[0]).back(), value_key = split_path(path_).back();
+        json sets = workflow_.sweep["reference_points"];
         if (sets.is_object()) sets = json::array({sets});
         for (const auto& set : sets) {
             if (!set.contains(over_key) || !set.contains(value_key)) continue;
@@ -352,16 +442,26 @@ int run_bisection(const Workflow& workflow, const fs::path& folder, int threads,
                 points.push_back({set[over_key][i].get<double>(), set[value_key][i].get<double>()});
             references.emplace_back(set.value("label", std::string("reference")), points);
         }
+        return references;
     }
-    if (!diagram.empty() || !references.empty()) {
-        std::filesystem::create_directories(folder / "figures");
-        write_transition_svg(folder / "figures" / "transition.svg",
-                             workflow.resolved.value("description", std::string("transition diagram")).substr(0, 80),
-                             diagram, references);
-    }
-    write_text(folder / "evaluations.csv", evaluations_csv.str());
-    if (workflow.sweep.contains("reference_points")) write_json(folder / "reference_points.json", workflow.sweep["reference_points"]);
-    return worst;
+
+    const Workflow& workflow_;
+    const json& bisect_;
+    fs::path folder_;
+    PluginRegistry& registry_;
+    std::shared_ptr<spdlog::logger> logger_;
+    std::string path_, until_;
+    double resolution_;
+    std::vector<std::string> over_paths_;
+    std::vector<std::vector<json>> over_values_;
+    std::vector<Line> lines_;
+    std::ostringstream evaluations_csv_;
+    std::mutex mutex_;
+};
+
+int run_bisection(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
+                  const std::shared_ptr<spdlog::logger>& logger) {
+    return Bisection(workflow, folder, registry, logger).run(threads);
 }
 
 int run_variants(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
@@ -380,7 +480,7 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     parallel_for(count, threads, [&](int index) {
         points[index] = run_point(workflow, sets[index], folder / "variants" / names[index], registry, logger,
                                   names[index]);
-        logger->info("variant {}: {} in {:.2f} s", names[index], points[index].status, points[index].seconds);
+        logger->info("variant {}: {} in {:.2f} s", names[index], to_string(points[index].status), points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", names[index], points[index].message);
     });
     auto columns = requested_columns(workflow, points);
@@ -390,7 +490,7 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     csv << "\n";
     int worst = kExitOk;
     for (int index = 0; index < count; ++index) {
-        csv << names[index] << "," << points[index].status << "," << format_double(points[index].seconds);
+        csv << names[index] << "," << to_string(points[index].status) << "," << format_double(points[index].seconds);
         for (const auto& column : columns) {
             auto it = points[index].scalars.find(column);
             csv << "," << (it == points[index].scalars.end() ? "" : format_double(it->second));
@@ -420,6 +520,13 @@ void save_wisdom(const fs::path& file) {
 }
 
 }  // namespace
+
+// What was read and how it was changed, in the log of the run ("workflow").
+static void log_workflow(const JobOptions& options, const fs::path& out, const spdlog::logger& parent) {
+    auto logger = child_logger("workflow", parent);
+    logger->info("workflow {} -> {}", options.workflow.string(), out.string());
+    for (const auto& item : options.overrides) logger->debug("--set {}={}", item.path, item.value.dump());
+}
 
 int validate_job(const JobOptions& options, PluginRegistry& registry) {
     try {
@@ -461,7 +568,7 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
     int code = kExitOk;
     try {
         const Workflow& workflow = model->workflow;
-        logger->info("workflow {} -> {}", options.workflow.string(), out.string());
+        log_workflow(options, out, *logger);
         if (workflow.sweep.is_object()) {
             write_json(folder->path() / "workflow.json", workflow.raw);
             code = workflow.sweep.contains("bisect")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <variant>
 
 #include "checker.hpp"
 #include "tribosim/errors.hpp"
@@ -47,9 +48,6 @@ std::string Model::dot() const {
 
 namespace {
 
-bool is_service_kind(const std::string& kind) {
-    return kind == "hardness_profile" || kind == "growth" || kind == "layer_material";
-}
 
 // Checks one parameter value against its spec; returns the typed value or records an error.
 ParamValue check_param(const ParamSpec& spec, const json& value, const std::string& path, const Workflow& workflow,
@@ -130,269 +128,361 @@ ParamValue check_param(const ParamSpec& spec, const json& value, const std::stri
 
 }  // namespace
 
-std::unique_ptr<Model> build_model(Workflow workflow, PluginRegistry& registry,
-                                   const std::vector<std::string>& extra_needed_scalars) {
-    Diagnostics diagnostics;
-    auto model = std::make_unique<Model>();
-    model->workflow = std::move(workflow);
-    const Workflow& wf = model->workflow;
-    const std::string label = wf.file.string();
+namespace {
+
+// A unit of the execution order: one node, or a coupled group condensed to one vertex.
+using Unit = std::variant<std::string, GroupId>;
+
+std::string unit_text(const Unit& unit) {
+    if (const auto* id = std::get_if<std::string>(&unit)) return *id;
+    return "coupled group " + std::to_string(std::get<GroupId>(unit).index);
+}
+
+// Builds a Model in the phases of build_model(); each phase records its problems in the
+// diagnostics, and the phases that later ones rely on end by throwing them.
+class ModelBuilder {
+public:
+    ModelBuilder(Workflow workflow, PluginRegistry& registry)
+        : model_(std::make_unique<Model>()), registry_(registry) {
+        model_->workflow = std::move(workflow);
+        label_ = model_->workflow.file.string();
+    }
+
+    std::unique_ptr<Model> build(const std::vector<std::string>& extra_needed_scalars) {
+        load_plugins();
+        // Scene or loop problems found earlier: report them with the parameter problems, and do
+        // not configure plugins on a scene known to be wrong.
+        for (const auto& problem : wf().problems) diagnostics_.error(problem.where, problem.message);
+        diagnostics_.throw_if_any(label_);
+        resolve_references();
+        diagnostics_.throw_if_any(label_);
+        configure_nodes();
+        diagnostics_.throw_if_any(label_);
+        collect_producers();
+        check_coupling_groups();
+        add_edges();
+        diagnostics_.throw_if_any(label_);
+        prune(extra_needed_scalars);
+        for (Phase phase : {Phase::setup, Phase::increment}) order(phase);
+        diagnostics_.throw_if_any(label_);
+        // Nodes that will not run release their instance (their library stays open for listing).
+        for (auto& node : model_->nodes)
+            if (!node.needed && node.process) node.instance.reset();
+        return std::move(model_);
+    }
+
+private:
+    const Workflow& wf() const { return model_->workflow; }
 
     // 1. plugins and parameters
-    for (const auto& spec : wf.nodes) {
-        ModelNode node;
-        node.spec = spec;
-        const std::string path = "nodes." + spec.id;
-        if (spec.plugin.empty()) continue;  // already reported
-        std::shared_ptr<LoadedPlugin> plugin;
-        try {
-            plugin = registry.load(spec.plugin);
-        } catch (const InputError& error) {
-            diagnostics.error(path + ".plugin", error.message());
-            continue;
+    void load_plugins() {
+        for (const auto& spec : wf().nodes) {
+            if (spec.plugin.empty()) continue;  // already reported
+            const std::string path = "nodes." + spec.id;
+            std::shared_ptr<LoadedPlugin> plugin;
+            try {
+                plugin = registry_.load(spec.plugin);
+            } catch (const InputError& error) {
+                diagnostics_.error(path + ".plugin", error.message());
+                continue;
+            }
+            ModelNode node;
+            node.spec = spec;
+            node.kind = plugin->info->kind;
+            check_params(node, plugin->info->schema());
+            if (instantiate(node, plugin)) model_->nodes.push_back(std::move(node));
         }
-        node.kind = plugin->info->kind;
-        const ParameterSchema& schema = plugin->info->schema();
+    }
+
+    // Every given parameter known and valid, every missing one required or defaulted.
+    void check_params(ModelNode& node, const ParameterSchema& schema) {
+        const NodeSpec& spec = node.spec;
+        const std::string path = "nodes." + spec.id;
         std::vector<std::string> known;
         for (const auto& s : schema.specs()) known.push_back(s.name);
         for (const auto& [key, value] : spec.params.items())
             if (!schema.find(key))
-                diagnostics.error(path + ".params." + key,
-                                  "unknown parameter of " + spec.plugin + suggestion(key, known) +
-                                      (known.empty() ? "; it has no parameters" : ""));
+                diagnostics_.error(path + ".params." + key,
+                                   "unknown parameter of " + spec.plugin + suggestion(key, known) +
+                                       (known.empty() ? "; it has no parameters" : ""));
         for (const auto& param_spec : schema.specs()) {
             const std::string param_path = path + ".params." + param_spec.name;
             if (spec.params.contains(param_spec.name)) {
-                ParamValue value = check_param(param_spec, spec.params[param_spec.name], param_path, wf, diagnostics);
-                if (param_spec.type == ParamType::node) {
-                    if (auto* id = std::get_if<std::string>(&value)) {
-                        const NodeSpec* target = wf.node(*id);
-                        if (!target) {
-                            std::vector<std::string> ids;
-                            for (const auto& n : wf.nodes) ids.push_back(n.id);
-                            diagnostics.error(param_path, "no node '" + *id + "'" + suggestion(*id, ids));
-                        } else {
-                            node.references.insert(*id);
-                        }
-                    }
-                }
+                ParamValue value = check_param(param_spec, spec.params[param_spec.name], param_path, wf(), diagnostics_);
+                if (param_spec.type == ParamType::node)
+                    if (auto* id = std::get_if<std::string>(&value)) note_reference(node, *id, param_path);
                 node.params.set(param_spec.name, value);
             } else if (param_spec.required()) {
-                diagnostics.error(param_path, "required parameter is missing (" + param_spec.description + ")");
+                diagnostics_.error(param_path, "required parameter is missing (" + param_spec.description + ")");
             } else {
                 node.params.set(param_spec.name, param_spec.default_value);
             }
         }
+    }
+
+    void note_reference(ModelNode& node, const std::string& id, const std::string& param_path) {
+        if (wf().node(id)) {
+            node.references.insert(id);
+            return;
+        }
+        std::vector<std::string> ids;
+        for (const auto& n : wf().nodes) ids.push_back(n.id);
+        diagnostics_.error(param_path, "no node '" + id + "'" + suggestion(id, ids));
+    }
+
+    // Creates the plugin object and checks that it implements the kind it declares.
+    bool instantiate(ModelNode& node, const std::shared_ptr<LoadedPlugin>& plugin) {
+        const std::string path = "nodes." + node.spec.id;
         auto instance = std::make_shared<PluginInstance>();
         instance->plugin = plugin;
         try {
             instance->object = plugin->info->create();
         } catch (const std::exception& error) {
-            diagnostics.error(path, spec.plugin + " could not be created: " + error.what());
-            continue;
+            diagnostics_.error(path, node.spec.plugin + " could not be created: " + error.what());
+            return false;
         }
         if (!instance->object || !implements_kind(*instance->object, node.kind)) {
-            diagnostics.error(path, "plugin " + plugin->file.string() + " does not implement the '" + node.kind +
-                                        "' interface it declares");
-            continue;
+            diagnostics_.error(path, "plugin " + plugin->file.string() + " does not implement the '" + node.kind +
+                                         "' interface it declares");
+            return false;
         }
         node.instance = instance;
         node.process = dynamic_cast<ProcessNode*>(instance->object.get());
-        model->nodes.push_back(std::move(node));
+        return true;
     }
-    // Scene or loop problems found earlier: report them with the parameter problems, and do not
-    // configure plugins on a scene known to be wrong.
-    for (const auto& problem : wf.problems) diagnostics.error(problem.where, problem.message);
-    diagnostics.throw_if_any(label);
 
-    // 2. node references: kind check, then configure services before the nodes using them
-    for (auto& node : model->nodes) {
-        for (const auto& ref : node.references) {
-            const ParamSpec* spec = nullptr;
-            std::string param_name;
-            for (const auto& s : node.instance->plugin->info->schema().specs())
-                if (s.type == ParamType::node && node.spec.params.contains(s.name) &&
-                    node.spec.params[s.name] == ref) {
-                    spec = &s;
-                    param_name = s.name;
+    // 2. node references: kind check (the services are configured first, in configure_nodes)
+    void resolve_references() {
+        for (auto& node : model_->nodes) {
+            for (const auto& ref : node.references) {
+                const ParamSpec* spec = nullptr;
+                std::string param_name;
+                for (const auto& s : node.instance->plugin->info->schema().specs())
+                    if (s.type == ParamType::node && node.spec.params.contains(s.name) &&
+                        node.spec.params[s.name] == ref) {
+                        spec = &s;
+                        param_name = s.name;
+                    }
+                ModelNode& target = model_->node(ref);
+                if (spec && target.kind != spec->node_kind) {
+                    diagnostics_.error("nodes." + node.spec.id + ".params." + param_name,
+                                       "node '" + ref + "' is a " + target.kind + " node; a " + spec->node_kind +
+                                           " node is required");
+                    continue;
                 }
-            ModelNode& target = model->node(ref);
-            if (spec && target.kind != spec->node_kind) {
-                diagnostics.error("nodes." + node.spec.id + ".params." + param_name,
-                                  "node '" + ref + "' is a " + target.kind + " node; a " + spec->node_kind +
-                                      " node is required");
-                continue;
+                if (spec) node.params.set_node(param_name, ref, target.instance->object.get());
             }
-            if (spec) node.params.set_node(param_name, ref, target.instance->object.get());
         }
     }
-    diagnostics.throw_if_any(label);
-    std::vector<ModelNode*> configure_order;
-    for (auto& node : model->nodes)
-        if (!node.process) configure_order.push_back(&node);
-    for (auto& node : model->nodes)
-        if (node.process) configure_order.push_back(&node);
-    for (ModelNode* node : configure_order) {
-        const std::string path = "nodes." + node->spec.id;
-        try {
-            node->instance->object->configure(node->params, wf.scene);
-            if (node->process) node->io = node->process->io();
-        } catch (const ParameterError& error) {
-            diagnostics.error(path + ".params." + error.where(), error.message());
-        } catch (const InputError& error) {
-            diagnostics.error(error.where().empty() ? path : path + ": " + error.where(), error.message());
-        } catch (const std::exception& error) {
-            diagnostics.error(path, node->spec.plugin + " failed in configure: " + error.what());
+
+    // Services before the nodes using them. A problem whose key starts with "scene." is a
+    // scene problem found by the plugin: reported at that scene key, not under the node.
+    void configure_nodes() {
+        std::vector<ModelNode*> configure_order;
+        for (auto& node : model_->nodes)
+            if (!node.process) configure_order.push_back(&node);
+        for (auto& node : model_->nodes)
+            if (node.process) configure_order.push_back(&node);
+        for (ModelNode* node : configure_order) {
+            const std::string path = "nodes." + node->spec.id;
+            try {
+                node->instance->object->configure(node->params, wf().scene);
+                if (node->process) node->io = node->process->io();
+            } catch (const InputError& error) {
+                if (is_scene_key(error.where()))
+                    diagnostics_.error(error.where(), error.message() + " (found by node '" + node->spec.id + "')");
+                else if (dynamic_cast<const ParameterError*>(&error))
+                    diagnostics_.error(path + ".params." + error.where(), error.message());
+                else
+                    diagnostics_.error(error.where().empty() ? path : path + ": " + error.where(), error.message());
+            } catch (const std::exception& error) {
+                diagnostics_.error(path, node->spec.plugin + " failed in configure: " + error.what());
+            }
         }
     }
-    diagnostics.throw_if_any(label);
 
     // 3. producers
-    for (const auto& node : model->nodes) {
-        if (!node.process) continue;
-        for (const auto& quantity : node.io.writes) {
-            if (auto it = model->producer.find(quantity); it != model->producer.end())
-                diagnostics.error("nodes." + node.spec.id,
-                                  "writes '" + quantity + "', which node '" + it->second + "' writes too");
-            else model->producer[quantity] = node.spec.id;
+    void collect_producers() {
+        for (const auto& node : model_->nodes) {
+            if (!node.process) continue;
+            for (const auto& quantity : node.io.writes) {
+                if (auto it = model_->producer.find(quantity); it != model_->producer.end())
+                    diagnostics_.error("nodes." + node.spec.id,
+                                       "writes '" + quantity + "', which node '" + it->second + "' writes too");
+                else model_->producer[quantity] = node.spec.id;
+            }
+            for (const auto& quantity : node.io.adds) model_->adders[quantity].push_back(node.spec.id);
         }
-        for (const auto& quantity : node.io.adds) model->adders[quantity].push_back(node.spec.id);
+        for (const auto& [quantity, list] : model_->adders)
+            if (auto it = model_->producer.find(quantity); it != model_->producer.end())
+                diagnostics_.error("nodes." + it->second,
+                                   "writes '" + quantity + "', to which node '" + list.front() + "' adds");
     }
-    for (const auto& [quantity, list] : model->adders)
-        if (auto it = model->producer.find(quantity); it != model->producer.end())
-            diagnostics.error("nodes." + it->second,
-                              "writes '" + quantity + "', to which node '" + list.front() + "' adds");
-    auto producers_of = [&](const std::string& quantity) {
+
+    std::vector<std::string> producers_of(const std::string& quantity) const {
         std::vector<std::string> result;
-        if (auto it = model->producer.find(quantity); it != model->producer.end()) result.push_back(it->second);
-        if (auto it = model->adders.find(quantity); it != model->adders.end())
+        if (auto it = model_->producer.find(quantity); it != model_->producer.end()) result.push_back(it->second);
+        if (auto it = model_->adders.find(quantity); it != model_->adders.end())
             result.insert(result.end(), it->second.begin(), it->second.end());
         return result;
-    };
+    }
 
     // 4. coupling groups
-    for (std::size_t g = 0; g < wf.loop.coupling.size(); ++g) {
-        const auto& group = wf.loop.coupling[g];
-        const std::string path = "loop.coupling." + std::to_string(g);
-        for (const auto& id : group.nodes) {
-            if (!model->has_node(id)) {
-                diagnostics.error(path + ".nodes", "no node '" + id + "'");
-                continue;
+    void check_coupling_groups() {
+        for (std::size_t g = 0; g < wf().loop.coupling.size(); ++g) {
+            const auto& group = wf().loop.coupling[g];
+            const std::string path = "loop.coupling." + std::to_string(g);
+            for (const auto& id : group.nodes) {
+                if (!model_->has_node(id)) {
+                    diagnostics_.error(path + ".nodes", "no node '" + id + "'");
+                    continue;
+                }
+                ModelNode& node = model_->node(id);
+                if (!node.process) diagnostics_.error(path + ".nodes", "'" + id + "' is a service node and does not run");
+                else if (node.group >= 0) diagnostics_.error(path + ".nodes", "'" + id + "' is in two coupled groups");
+                else node.group = static_cast<int>(g);
             }
-            ModelNode& node = model->node(id);
-            if (!node.process) diagnostics.error(path + ".nodes", "'" + id + "' is a service node and does not run");
-            else if (node.group >= 0) diagnostics.error(path + ".nodes", "'" + id + "' is in two coupled groups");
-            else node.group = static_cast<int>(g);
+            check_group_monitor(group, path);
         }
+    }
+
+    void check_group_monitor(const CouplingGroup& group, const std::string& path) {
+        auto in_group = [&](const std::string& id) {
+            return std::find(group.nodes.begin(), group.nodes.end(), id) != group.nodes.end();
+        };
         bool monitor_ok = false;
-        if (auto dot = group.monitor.find('.'); dot != std::string::npos && model->has_node(group.monitor.substr(0, dot)))
-            monitor_ok = std::find(group.nodes.begin(), group.nodes.end(), group.monitor.substr(0, dot)) != group.nodes.end();
+        if (auto dot = group.monitor.find('.'); dot != std::string::npos && model_->has_node(group.monitor.substr(0, dot)))
+            monitor_ok = in_group(group.monitor.substr(0, dot));
         for (const auto& producer : producers_of(group.monitor))
-            if (std::find(group.nodes.begin(), group.nodes.end(), producer) != group.nodes.end()) monitor_ok = true;
+            if (in_group(producer)) monitor_ok = true;
         if (!monitor_ok)
-            diagnostics.error(path + ".monitor", "'" + group.monitor +
-                                                     "' is neither a field written by a node of the group nor "
-                                                     "<node>.<scalar> of one of them");
+            diagnostics_.error(path + ".monitor", "'" + group.monitor +
+                                                      "' is neither a field written by a node of the group nor "
+                                                      "<node>.<scalar> of one of them");
         if (!group.relax.empty()) {
             auto producers = producers_of(group.relax);
-            bool inside = std::any_of(producers.begin(), producers.end(), [&](const std::string& id) {
-                return std::find(group.nodes.begin(), group.nodes.end(), id) != group.nodes.end();
-            });
-            if (!inside) diagnostics.error(path + ".relax", "field '" + group.relax + "' is not written in the group");
+            if (!std::any_of(producers.begin(), producers.end(), in_group))
+                diagnostics_.error(path + ".relax", "field '" + group.relax + "' is not written in the group");
         }
     }
 
     // 5. edges
-    for (auto& node : model->nodes) {
-        if (!node.process) continue;
-        for (const auto& quantity : node.io.reads) {
-            auto producers = producers_of(quantity);
-            if (producers.empty())
-                diagnostics.error("nodes." + node.spec.id,
-                                  node.spec.plugin + " reads '" + quantity + "', which no node produces");
-            for (const auto& p : producers)
-                if (p != node.spec.id) node.depends_on.insert(p);
+    void add_edges() {
+        for (auto& node : model_->nodes) {
+            if (!node.process) continue;
+            for (const auto& quantity : node.io.reads) {
+                auto producers = producers_of(quantity);
+                if (producers.empty())
+                    diagnostics_.error("nodes." + node.spec.id,
+                                       node.spec.plugin + " reads '" + quantity + "', which no node produces");
+                for (const auto& p : producers)
+                    if (p != node.spec.id) node.depends_on.insert(p);
+            }
+            for (const auto& quantity : node.io.optional_reads)
+                for (const auto& p : producers_of(quantity))
+                    if (p != node.spec.id) node.depends_on.insert(p);
         }
-        for (const auto& quantity : node.io.optional_reads)
-            for (const auto& p : producers_of(quantity))
-                if (p != node.spec.id) node.depends_on.insert(p);
     }
-    diagnostics.throw_if_any(label);
 
     // 6. pruning: start from what the outputs ask for
-    std::vector<std::string> wanted_nodes;
-    auto want_scalar = [&](const std::string& name, const std::string& path) {
-        std::string id = name.substr(0, name.find('.'));
-        if (!model->has_node(id)) {
-            std::vector<std::string> ids;
-            for (const auto& n : model->nodes) ids.push_back(n.spec.id);
-            diagnostics.error(path, "'" + name + "': no node '" + id + "'" + suggestion(id, ids));
-        } else {
-            wanted_nodes.push_back(id);
+    void prune(const std::vector<std::string>& extra_needed_scalars) {
+        std::vector<std::string> wanted_nodes = requested_nodes(extra_needed_scalars);
+        diagnostics_.throw_if_any(label_);
+        const bool increments = wf().loop.type == LoopProgram::Type::increments;
+        while (!wanted_nodes.empty()) {
+            std::string id = wanted_nodes.back();
+            wanted_nodes.pop_back();
+            ModelNode& node = model_->node(id);
+            if (node.needed) continue;
+            node.needed = true;
+            for (const auto& d : node.depends_on) wanted_nodes.push_back(d);
+            for (const auto& r : node.references) wanted_nodes.push_back(r);
+            if (node.group >= 0)
+                for (const auto& member : wf().loop.coupling[node.group].nodes) wanted_nodes.push_back(member);
+            if (increments)  // what a node reads from the previous increment shapes the later ones
+                for (const auto& quantity : node.io.lagged_reads)
+                    for (const auto& p : producers_of(quantity)) wanted_nodes.push_back(p);
         }
-    };
-    for (const auto& name : wf.outputs.scalars) want_scalar(name, "outputs.scalars");
-    for (const auto& name : wf.outputs.series) want_scalar(name, "outputs.series");
-    for (const auto& name : extra_needed_scalars) want_scalar(name, "sweep");
-    for (const auto& field : wf.outputs.fields) {
-        auto producers = producers_of(field.name);
-        if (producers.empty()) {
-            std::vector<std::string> known;
-            for (const auto& [q, p] : model->producer) known.push_back(q);
-            for (const auto& [q, p] : model->adders) known.push_back(q);
-            diagnostics.error("outputs.fields", "no node produces '" + field.name + "'" + suggestion(field.name, known));
+        for (auto& node : model_->nodes)
+            if (!node.needed) node.prune_reason = "no requested output depends on it";
+    }
+
+    // The nodes the requested scalars, series and fields come from.
+    std::vector<std::string> requested_nodes(const std::vector<std::string>& extra_needed_scalars) {
+        std::vector<std::string> wanted_nodes;
+        auto want_scalar = [&](const std::string& name, const std::string& path) {
+            std::string id = name.substr(0, name.find('.'));
+            if (!model_->has_node(id)) {
+                std::vector<std::string> ids;
+                for (const auto& n : model_->nodes) ids.push_back(n.spec.id);
+                diagnostics_.error(path, "'" + name + "': no node '" + id + "'" + suggestion(id, ids));
+            } else {
+                wanted_nodes.push_back(id);
+            }
+        };
+        for (const auto& name : wf().outputs.scalars) want_scalar(name, "outputs.scalars");
+        for (const auto& name : wf().outputs.series) want_scalar(name, "outputs.series");
+        for (const auto& name : extra_needed_scalars) want_scalar(name, "sweep");
+        for (const auto& field : wf().outputs.fields) {
+            auto producers = producers_of(field.name);
+            if (producers.empty()) {
+                std::vector<std::string> known;
+                for (const auto& [q, p] : model_->producer) known.push_back(q);
+                for (const auto& [q, p] : model_->adders) known.push_back(q);
+                diagnostics_.error("outputs.fields",
+                                   "no node produces '" + field.name + "'" + suggestion(field.name, known));
+            }
+            wanted_nodes.insert(wanted_nodes.end(), producers.begin(), producers.end());
         }
-        wanted_nodes.insert(wanted_nodes.end(), producers.begin(), producers.end());
+        return wanted_nodes;
     }
-    diagnostics.throw_if_any(label);
-    const bool increments = wf.loop.type == LoopProgram::Type::increments;
-    while (!wanted_nodes.empty()) {
-        std::string id = wanted_nodes.back();
-        wanted_nodes.pop_back();
-        ModelNode& node = model->node(id);
-        if (node.needed) continue;
-        node.needed = true;
-        for (const auto& d : node.depends_on) wanted_nodes.push_back(d);
-        for (const auto& r : node.references) wanted_nodes.push_back(r);
-        if (node.group >= 0)
-            for (const auto& member : wf.loop.coupling[node.group].nodes) wanted_nodes.push_back(member);
-        if (increments)  // what a node reads from the previous increment shapes the later ones
-            for (const auto& quantity : node.io.lagged_reads)
-                for (const auto& p : producers_of(quantity)) wanted_nodes.push_back(p);
+
+    static Unit unit_of(const ModelNode& node) {
+        if (node.group >= 0) return GroupId{node.group};
+        return node.spec.id;
     }
-    for (auto& node : model->nodes)
-        if (!node.needed) node.prune_reason = "no requested output depends on it";
 
     // 7. order: Kahn over units (coupled groups condensed), declaration order breaking ties
-    auto unit_of = [&](const ModelNode& node) {
-        return node.group >= 0 ? "#group" + std::to_string(node.group) : node.spec.id;
-    };
-    for (Phase phase : {Phase::setup, Phase::increment}) {
-        std::vector<std::string> units;
-        std::map<std::string, std::set<std::string>> unit_depends;
-        for (const auto& node : model->nodes) {
+    void order(Phase phase) {
+        std::vector<Unit> units;
+        std::map<Unit, std::set<Unit>> unit_depends;
+        for (const auto& node : model_->nodes) {
             if (!node.needed || !node.process || node.process->phase() != phase) continue;
-            std::string unit = unit_of(node);
+            Unit unit = unit_of(node);
             if (std::find(units.begin(), units.end(), unit) == units.end()) units.push_back(unit);
             for (const auto& d : node.depends_on) {
-                const ModelNode& dep = model->node(d);
+                const ModelNode& dep = model_->node(d);
                 if (dep.process && dep.process->phase() != phase) {
                     if (phase == Phase::setup)
-                        diagnostics.error("nodes." + node.spec.id, "runs once at setup but reads from '" + d +
-                                                                       "', which runs every increment");
+                        diagnostics_.error("nodes." + node.spec.id, "runs once at setup but reads from '" + d +
+                                                                        "', which runs every increment");
                     continue;
                 }
                 if (unit_of(dep) != unit) unit_depends[unit].insert(unit_of(dep));
             }
         }
-        std::vector<std::string> ordered;
-        std::set<std::string> done;
+        auto& steps = phase == Phase::setup ? model_->setup_steps : model_->increment_steps;
+        for (const auto& unit : sorted_units(units, unit_depends)) {
+            Step step;
+            if (const auto* group = std::get_if<GroupId>(&unit)) {
+                step.group = *group;
+                step.nodes = wf().loop.coupling[group->index].nodes;
+            } else {
+                step.nodes = {std::get<std::string>(unit)};
+            }
+            steps.push_back(step);
+        }
+    }
+
+    std::vector<Unit> sorted_units(const std::vector<Unit>& units, std::map<Unit, std::set<Unit>>& unit_depends) {
+        std::vector<Unit> ordered;
+        std::set<Unit> done;
         while (ordered.size() < units.size()) {
             bool progressed = false;
             for (const auto& unit : units) {
                 if (done.count(unit)) continue;
                 const auto& deps = unit_depends[unit];
-                if (std::all_of(deps.begin(), deps.end(), [&](const std::string& d) { return done.count(d) != 0; })) {
+                if (std::all_of(deps.begin(), deps.end(), [&](const Unit& d) { return done.count(d) != 0; })) {
                     ordered.push_back(unit);
                     done.insert(unit);
                     progressed = true;
@@ -402,31 +492,29 @@ std::unique_ptr<Model> build_model(Workflow workflow, PluginRegistry& registry,
             if (!progressed) {
                 std::string cycle;
                 for (const auto& unit : units)
-                    if (!done.count(unit)) cycle += (cycle.empty() ? "" : ", ") + unit;
-                diagnostics.error("nodes", "the nodes " + cycle +
-                                               " depend on each other in a cycle; iterate them as a coupled group "
-                                               "(loop.coupling) or make one read lagged");
+                    if (!done.count(unit)) cycle += (cycle.empty() ? "" : ", ") + unit_text(unit);
+                diagnostics_.error("nodes", "the nodes " + cycle +
+                                                " depend on each other in a cycle; iterate them as a coupled group "
+                                                "(loop.coupling) or make one read lagged");
                 break;
             }
         }
-        auto& steps = phase == Phase::setup ? model->setup_steps : model->increment_steps;
-        for (const auto& unit : ordered) {
-            Step step;
-            if (unit.rfind("#group", 0) == 0) {
-                step.group = std::stoi(unit.substr(6));
-                step.nodes = wf.loop.coupling[step.group].nodes;
-            } else {
-                step.nodes = {unit};
-            }
-            steps.push_back(step);
-        }
+        return ordered;
     }
-    diagnostics.throw_if_any(label);
 
-    // Nodes that will not run release their instance (their library stays open for listing).
-    for (auto& node : model->nodes)
-        if (!node.needed && node.process) node.instance.reset();
-    return model;
+    static bool is_scene_key(const std::string& where) { return where == "scene" || where.rfind("scene.", 0) == 0; }
+
+    std::unique_ptr<Model> model_;
+    PluginRegistry& registry_;
+    Diagnostics diagnostics_;
+    std::string label_;
+};
+
+}  // namespace
+
+std::unique_ptr<Model> build_model(Workflow workflow, PluginRegistry& registry,
+                                   const std::vector<std::string>& extra_needed_scalars) {
+    return ModelBuilder(std::move(workflow), registry).build(extra_needed_scalars);
 }
 
 }  // namespace tribosim::kernel

@@ -3,6 +3,7 @@
 // from node references, checked, pruned to what the requested outputs need, and ordered.
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -26,9 +27,15 @@ struct ModelNode {
     int group = -1;                     // coupling group index, -1 for none
 };
 
+// A coupled group of the loop program (loop.coupling), by its position there.
+struct GroupId {
+    int index = 0;
+    auto operator<=>(const GroupId&) const = default;
+};
+
 // One step of the execution order: a single node or a coupled group.
 struct Step {
-    int group = -1;                  // >= 0: coupled group index
+    std::optional<GroupId> group;    // set: the step iterates this coupled group
     std::vector<std::string> nodes;  // one node, or the group's nodes in execution order
 };
 

@@ -140,7 +140,7 @@ json versions_json(const Model& model) {
 
 json summary_json(const Model& model, const RunResult& result) {
     json summary = json::object();
-    summary["status"] = result.status;
+    summary["status"] = std::string(to_string(result.status));
     if (!result.message.empty()) summary["message"] = result.message;
     summary["workflow"] = fs::absolute(model.workflow.file).string();
     summary["increments"] = result.increments_done;

@@ -3,14 +3,29 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <set>
-#include <unistd.h>
 
 #include "node_context.hpp"
 #include "tribosim/errors.hpp"
 
 namespace tribosim::kernel {
+
+std::string_view to_string(RunStatus status) {
+    switch (status) {
+        case RunStatus::ok: return "ok";
+        case RunStatus::not_converged: return "not_converged";
+        case RunStatus::bad_input: return "bad_input";
+        case RunStatus::failed: return "failed";
+    }
+    return "failed";
+}
+
+std::shared_ptr<spdlog::logger> child_logger(const std::string& name, const spdlog::logger& parent) {
+    auto logger = std::make_shared<spdlog::logger>(name, parent.sinks().begin(), parent.sinks().end());
+    logger->set_level(parent.level());
+    logger->flush_on(parent.flush_level());
+    return logger;
+}
 
 namespace {
 
@@ -20,39 +35,10 @@ double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// A node failed at run time (not a solver convergence problem).
-struct NodeFailure : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-struct NotConverged : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-class Progress {
-public:
-    Progress(bool enabled, int total) : enabled_(enabled && total > 1), total_(total), tty_(isatty(2) != 0) {}
-    void update(int done) {
-        if (!enabled_) return;
-        double elapsed = seconds_since(start_);
-        double eta = done > 0 ? elapsed / done * (total_ - done) : 0.0;
-        if (tty_) {
-            const int width = 30;
-            int filled = static_cast<int>(width * static_cast<double>(done) / total_);
-            std::fprintf(stderr, "\r[%-*s] %d/%d  %.1f s elapsed, eta %.1f s%s", width,
-                         std::string(filled, '#').c_str(), done, total_, elapsed, eta, done == total_ ? "\n" : "");
-            std::fflush(stderr);
-        } else {
-            int step = std::max(1, total_ / 10);
-            if (done % step == 0 || done == total_)
-                std::fprintf(stderr, "increment %d/%d, %.1f s elapsed, eta %.1f s\n", done, total_, elapsed, eta);
-        }
-    }
-
-private:
-    bool enabled_;
-    int total_;
-    bool tty_;
-    Clock::time_point start_ = Clock::now();
+// A node's run() ended the run; `status` says how (failed, bad_input or not_converged).
+struct RunStop : std::runtime_error {
+    RunStop(RunStatus status, const std::string& message) : std::runtime_error(message), status(status) {}
+    RunStatus status;
 };
 
 double relative_change(const Field& current, const Field& previous) {
@@ -61,38 +47,134 @@ double relative_change(const Field& current, const Field& previous) {
     return (current - previous).abs().maxCoeff() / scale;
 }
 
-}  // namespace
+std::string joined(const std::vector<std::string>& ids) {
+    std::string text;
+    for (const auto& id : ids) text += (text.empty() ? "" : ", ") + id;
+    return text;
+}
 
-RunResult run_model(Model& model, Store& store, const RunOptions& options) {
-    RunResult result;
-    auto logger = options.logger ? options.logger : std::make_shared<spdlog::logger>("kernel");
-    const Workflow& wf = model.workflow;
-    const LoopProgram& loop = wf.loop;
-    auto start = Clock::now();
+// Executes one model into one store: the setup pass, then the increment loop. The per-node
+// state of the loop has three places: start_increment(), start_group_iteration() (before the
+// nodes of a coupled group run again) and finish_increment() (after every step ran).
+class Runner {
+public:
+    Runner(Model& model, Store& store, const RunOptions& options)
+        : model_(model), store_(store), options_(options), loop_(model.workflow.loop),
+          logger_(options.logger ? options.logger : std::make_shared<spdlog::logger>("kernel")),
+          previous_monitor_(loop_.coupling.size()), current_monitor_(loop_.coupling.size()),
+          previous_relaxed_(loop_.coupling.size()) {
+        collect_wanted();
+        for (const auto& node : model_.nodes) {
+            auto& stats = result_.node_stats[node.spec.id];
+            if (!node.needed) stats.skip_reason = node.prune_reason;
+            if (node.needed && node.process) node_loggers_[node.spec.id] = child_logger("node." + node.spec.id, *logger_);
+        }
+        result_.group_stats.resize(loop_.coupling.size());
+    }
 
+    RunResult run() {
+        auto start = Clock::now();
+        try {
+            state_.load = loop_.load.at(0.0);
+            run_steps(model_.setup_steps);
+            run_increments();
+        } catch (const RunStop& stop) {
+            result_.status = stop.status;
+            result_.message = stop.what();
+            logger_->error("{}", stop.what());
+        }
+        result_.scalars = store_.scalars;
+        assemble_series();
+        result_.seconds = seconds_since(start);
+        return std::move(result_);
+    }
+
+private:
     // Quantities some consumer needs: read by a running node or requested as a field.
-    std::set<std::string> wanted;
-    for (const auto& node : model.nodes) {
-        if (!node.needed || !node.process) continue;
-        for (const auto* list : {&node.io.reads, &node.io.optional_reads, &node.io.lagged_reads})
-            wanted.insert(list->begin(), list->end());
+    void collect_wanted() {
+        for (const auto& node : model_.nodes) {
+            if (!node.needed || !node.process) continue;
+            for (const auto* list : {&node.io.reads, &node.io.optional_reads, &node.io.lagged_reads})
+                wanted_.insert(list->begin(), list->end());
+        }
+        for (const auto& field : model_.workflow.outputs.fields) wanted_.insert(field.name);
     }
-    for (const auto& field : wf.outputs.fields) wanted.insert(field.name);
 
-    for (const auto& node : model.nodes) {
-        auto& stats = result.node_stats[node.spec.id];
-        if (!node.needed) stats.skip_reason = node.prune_reason;
+    void run_increments() {
+        for (int increment = 0; increment < loop_.increments; ++increment) {
+            start_increment(increment);
+            run_steps(model_.increment_steps);
+            finish_increment(increment);
+            if (stop_requested(increment)) break;
+        }
     }
-    result.group_stats.resize(loop.coupling.size());
 
-    LoopState state;
-    auto run_node = [&](ModelNode& node) {
-        NodeStats& stats = result.node_stats[node.spec.id];
-        Context context(store, model, node, state, stats, result, wanted, *logger);
+    // Start of an increment: loop state advanced, before any node runs.
+    void start_increment(int increment) {
+        state_.increment = increment;
+        state_.coupling_iteration = 0;
+        if (loop_.type == LoopProgram::Type::increments) {
+            state_.time_step = loop_.time_step;
+            state_.time = (increment + 1) * loop_.time_step;
+            state_.sliding_increment = loop_.sliding_speed * loop_.time_step;
+            state_.sliding_distance += state_.sliding_increment;
+            state_.load = loop_.load.at(state_.time);
+        }
+        for (auto* observer : options_.observers) observer->increment_started(increment, loop_.increments);
+    }
+
+    // End of an increment: every step ran; the series row is recorded, observers told.
+    void finish_increment(int increment) {
+        std::map<std::string, double> row = store_.scalars;
+        row["increment"] = increment;
+        row["time"] = state_.time;
+        row["load"] = state_.load;
+        row["sliding_distance"] = state_.sliding_distance;
+        rows_.push_back(std::move(row));
+        result_.increments_done = increment + 1;
+        for (auto* observer : options_.observers) observer->increment_finished(increment, loop_.increments, store_);
+    }
+
+    // A bisection's criterion ends the loop once it is non-zero (failed at any increment is failed).
+    bool stop_requested(int increment) {
+        if (options_.stop_when_nonzero.empty()) return false;
+        auto it = store_.scalars.find(options_.stop_when_nonzero);
+        if (it == store_.scalars.end() || it->second == 0.0 || increment + 1 >= loop_.increments) return false;
+        result_.stopped_early =
+            options_.stop_when_nonzero + " became non-zero in increment " + std::to_string(increment);
+        logger_->debug("{}: stopping the loop", result_.stopped_early);
+        return true;
+    }
+
+    void run_steps(const std::vector<Step>& steps) {
+        for (const auto& step : steps) {
+            if (step.group) {
+                run_group(step);
+            } else {
+                ModelNode& node = model_.node(step.nodes.front());
+                zero_added({node.spec.id});
+                run_node(node);
+            }
+        }
+    }
+
+    // Quantities the nodes add to start from zero each time the nodes run.
+    void zero_added(const std::vector<std::string>& ids) {
+        for (const auto& id : ids)
+            for (const auto& quantity : model_.node(id).io.adds) {
+                auto it = store_.fields.find(quantity);
+                if (it != store_.fields.end()) it->second.setZero();
+            }
+    }
+
+    void run_node(ModelNode& node) {
+        NodeStats& stats = result_.node_stats[node.spec.id];
+        Context context(store_, model_, node, state_, stats, result_, wanted_, *node_loggers_.at(node.spec.id));
         if (auto reason = node.process->skip_reason(context)) {
             ++stats.skipped;
             stats.skip_reason = *reason;
-            logger->debug("{}: skipped: {}", node.spec.id, *reason);
+            logger_->debug("{}: skipped: {}", node.spec.id, *reason);
+            for (auto* observer : options_.observers) observer->node_skipped(node.spec.id, *reason);
             return;
         }
         auto node_start = Clock::now();
@@ -104,155 +186,121 @@ RunResult run_model(Model& model, Store& store, const RunOptions& options) {
             stats.residual = error.residual();
             stats.converged = false;
             stats.reported = true;
-            throw NotConverged(node.spec.id + " did not converge: " + error.what());
+            throw RunStop(RunStatus::not_converged, node.spec.id + " did not converge: " + error.what());
+        } catch (const InputError& error) {
+            throw RunStop(RunStatus::bad_input, node.spec.id + " (" + node.spec.plugin + "): bad input: " + error.what());
         } catch (const std::logic_error& error) {
-            throw NodeFailure(node.spec.id + " (" + node.spec.plugin + "): internal error: " + error.what());
+            throw RunStop(RunStatus::failed, node.spec.id + " (" + node.spec.plugin + "): internal error: " + error.what());
         } catch (const std::exception& error) {
-            throw NodeFailure(node.spec.id + " (" + node.spec.plugin + ") failed: " + error.what());
+            throw RunStop(RunStatus::failed, node.spec.id + " (" + node.spec.plugin + ") failed: " + error.what());
         }
         stats.seconds += seconds_since(node_start);
         ++stats.runs;
-    };
-    auto zero_added = [&](const std::vector<std::string>& ids) {
-        for (const auto& id : ids)
-            for (const auto& quantity : model.node(id).io.adds) {
-                auto it = store.fields.find(quantity);
-                if (it != store.fields.end()) it->second.setZero();
-            }
-    };
-    auto monitor_value = [&](const CouplingGroup& group, Field& buffer) -> bool {
-        if (auto it = store.fields.find(group.monitor); it != store.fields.end()) {
+    }
+
+    // Start of each iteration of a coupled group, before its nodes run again.
+    void start_group_iteration(const Step& step, int iteration) {
+        state_.coupling_iteration = iteration;
+        zero_added(step.nodes);
+    }
+
+    // One node of a coupled group, with under-relaxation of the group's relaxed field.
+    void run_group_member(ModelNode& node, const CouplingGroup& group, int index, int iteration) {
+        bool relaxes = !group.relax.empty() && contains(node.io.writes, group.relax);
+        bool had = relaxes && iteration > 0 && store_.fields.count(group.relax);
+        if (had) previous_relaxed_[index] = store_.fields.at(group.relax);
+        run_node(node);
+        if (had && store_.fields.count(group.relax)) {
+            Field& value = store_.fields.at(group.relax);
+            value = previous_relaxed_[index] + group.relaxation * (value - previous_relaxed_[index]);
+        }
+    }
+
+    // The group's monitor (a field, or a scalar as a 1x1 field) into `buffer`; false if absent.
+    bool monitor(const CouplingGroup& group, Field& buffer) const {
+        if (auto it = store_.fields.find(group.monitor); it != store_.fields.end()) {
             buffer = it->second;
             return true;
         }
-        if (auto it = store.scalars.find(group.monitor); it != store.scalars.end()) {
+        if (auto it = store_.scalars.find(group.monitor); it != store_.scalars.end()) {
             buffer.resize(1, 1);
             buffer(0, 0) = it->second;
             return true;
         }
         return false;
-    };
-    // Preallocated per group: previous monitor value, previous relaxed field.
-    std::vector<Field> previous_monitor(loop.coupling.size()), current_monitor(loop.coupling.size()),
-        previous_relaxed(loop.coupling.size());
+    }
 
-    auto run_group = [&](const Step& step) {
-        const CouplingGroup& group = loop.coupling[step.group];
-        GroupStats& gstats = result.group_stats[step.group];
+    // Fixed-point iteration of a coupled group until its monitor changes by at most the tolerance.
+    void run_group(const Step& step) {
+        const int index = step.group->index;
+        const CouplingGroup& group = loop_.coupling[index];
+        GroupStats& gstats = result_.group_stats[index];
         ++gstats.passes;
         bool have_previous = false;
         double change = 0.0;
         for (int iteration = 0; iteration < group.max_iterations; ++iteration) {
-            state.coupling_iteration = iteration;
-            zero_added(step.nodes);
-            for (const auto& id : step.nodes) {
-                ModelNode& node = model.node(id);
-                bool relaxes = !group.relax.empty() && contains(node.io.writes, group.relax);
-                bool had = relaxes && iteration > 0 && store.fields.count(group.relax);
-                if (had) previous_relaxed[step.group] = store.fields.at(group.relax);
-                run_node(node);
-                if (had && store.fields.count(group.relax)) {
-                    Field& value = store.fields.at(group.relax);
-                    value = previous_relaxed[step.group] + group.relaxation * (value - previous_relaxed[step.group]);
-                }
-            }
+            start_group_iteration(step, iteration);
+            for (const auto& id : step.nodes) run_group_member(model_.node(id), group, index, iteration);
             ++gstats.total_iterations;
             gstats.max_iterations_used = std::max(gstats.max_iterations_used, iteration + 1);
-            if (!monitor_value(group, current_monitor[step.group]))
-                throw NodeFailure("coupled group " + std::to_string(step.group) + ": monitor '" + group.monitor +
-                                  "' was not produced");
+            if (!monitor(group, current_monitor_[index]))
+                throw RunStop(RunStatus::failed, "coupled group " + std::to_string(index) + ": monitor '" +
+                                                     group.monitor + "' was not produced");
             if (have_previous) {
-                change = relative_change(current_monitor[step.group], previous_monitor[step.group]);
+                change = relative_change(current_monitor_[index], previous_monitor_[index]);
                 gstats.last_change = change;
-                logger->debug("coupled group {} iteration {}: change {:.3e}", step.group, iteration + 1, change);
-                if (change <= group.tolerance) return;
+                logger_->debug("coupled group {} iteration {}: change {:.3e}", index, iteration + 1, change);
+                if (change <= group.tolerance) {
+                    for (auto* observer : options_.observers) observer->group_converged(index, iteration + 1, change);
+                    return;
+                }
             }
-            std::swap(previous_monitor[step.group], current_monitor[step.group]);
+            std::swap(previous_monitor_[index], current_monitor_[index]);
             have_previous = true;
         }
         gstats.converged = false;
-        throw NotConverged("coupled group [" + [&] {
-            std::string ids;
-            for (const auto& id : step.nodes) ids += (ids.empty() ? "" : ", ") + id;
-            return ids;
-        }() + "] did not reach a fixed point in " + std::to_string(group.max_iterations) +
-                           " iterations (relative change of '" + group.monitor + "' " + std::to_string(change) +
-                           " > tolerance " + std::to_string(group.tolerance) + ")");
-    };
-    auto run_steps = [&](const std::vector<Step>& steps) {
-        for (const auto& step : steps) {
-            if (step.group >= 0) {
-                run_group(step);
-            } else {
-                ModelNode& node = model.node(step.nodes.front());
-                zero_added({node.spec.id});
-                run_node(node);
-            }
-        }
-    };
-
-    std::vector<std::map<std::string, double>> rows;
-    Progress progress(options.progress, loop.increments);
-    try {
-        state.load = loop.load.at(0.0);
-        run_steps(model.setup_steps);
-        for (int increment = 0; increment < loop.increments; ++increment) {
-            state.increment = increment;
-            state.coupling_iteration = 0;
-            if (loop.type == LoopProgram::Type::increments) {
-                state.time_step = loop.time_step;
-                state.time = (increment + 1) * loop.time_step;
-                state.sliding_increment = loop.sliding_speed * loop.time_step;
-                state.sliding_distance += state.sliding_increment;
-                state.load = loop.load.at(state.time);
-            }
-            run_steps(model.increment_steps);
-            std::map<std::string, double> row = store.scalars;
-            row["increment"] = increment;
-            row["time"] = state.time;
-            row["load"] = state.load;
-            row["sliding_distance"] = state.sliding_distance;
-            rows.push_back(std::move(row));
-            result.increments_done = increment + 1;
-            if (options.on_increment) options.on_increment(increment, store);
-            progress.update(increment + 1);
-            if (!options.stop_when_nonzero.empty()) {
-                auto it = store.scalars.find(options.stop_when_nonzero);
-                if (it != store.scalars.end() && it->second != 0.0 && increment + 1 < loop.increments) {
-                    result.stopped_early = options.stop_when_nonzero + " became non-zero in increment " +
-                                           std::to_string(increment);
-                    logger->debug("{}: stopping the loop", result.stopped_early);
-                    break;
-                }
-            }
-        }
-    } catch (const NotConverged& error) {
-        result.status = "not_converged";
-        result.message = error.what();
-        logger->error("{}", error.what());
-    } catch (const NodeFailure& error) {
-        result.status = "failed";
-        result.message = error.what();
-        logger->error("{}", error.what());
+        throw RunStop(RunStatus::not_converged,
+                      "coupled group [" + joined(step.nodes) + "] did not reach a fixed point in " +
+                          std::to_string(group.max_iterations) + " iterations (relative change of '" + group.monitor +
+                          "' " + std::to_string(change) + " > tolerance " + std::to_string(group.tolerance) + ")");
     }
 
-    result.scalars = store.scalars;
-    std::set<std::string> scalar_names;
-    for (const auto& row : rows)
-        for (const auto& [name, value] : row) scalar_names.insert(name);
-    result.series_columns = {"increment", "time", "load", "sliding_distance"};
-    for (const auto& name : scalar_names)
-        if (!contains(result.series_columns, name)) result.series_columns.push_back(name);
-    for (const auto& row : rows) {
-        std::vector<double> values;
-        for (const auto& column : result.series_columns) {
-            auto it = row.find(column);
-            values.push_back(it == row.end() ? std::nan("") : it->second);
+    // series: the loop columns first, then every scalar seen in any row (missing ones NaN).
+    void assemble_series() {
+        std::set<std::string> scalar_names;
+        for (const auto& row : rows_)
+            for (const auto& [name, value] : row) scalar_names.insert(name);
+        result_.series_columns = {"increment", "time", "load", "sliding_distance"};
+        for (const auto& name : scalar_names)
+            if (!contains(result_.series_columns, name)) result_.series_columns.push_back(name);
+        for (const auto& row : rows_) {
+            std::vector<double> values;
+            for (const auto& column : result_.series_columns) {
+                auto it = row.find(column);
+                values.push_back(it == row.end() ? std::nan("") : it->second);
+            }
+            result_.series.push_back(std::move(values));
         }
-        result.series.push_back(std::move(values));
     }
-    result.seconds = seconds_since(start);
-    return result;
+
+    Model& model_;
+    Store& store_;
+    const RunOptions& options_;
+    const LoopProgram& loop_;
+    std::shared_ptr<spdlog::logger> logger_;
+    std::map<std::string, std::shared_ptr<spdlog::logger>> node_loggers_;  // "node.<id>"
+    std::set<std::string> wanted_;
+    LoopState state_;
+    RunResult result_;
+    std::vector<std::map<std::string, double>> rows_;
+    // Preallocated per group: previous and current monitor value, previous relaxed field.
+    std::vector<Field> previous_monitor_, current_monitor_, previous_relaxed_;
+};
+
+}  // namespace
+
+RunResult run_model(Model& model, Store& store, const RunOptions& options) {
+    return Runner(model, store, options).run();
 }
 
 }  // namespace tribosim::kernel

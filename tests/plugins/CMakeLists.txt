@@ -3,6 +3,7 @@ set(test_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins)
 set(TRIBOSIM_TEST_PLUGIN_DIR ${test_plugin_dir} PARENT_SCOPE)
 tribosim_add_plugin(surface.test_constant SOURCES test_constant_surface.cpp OUTPUT_DIRECTORY ${test_plugin_dir})
 tribosim_add_plugin(contact.test_linear SOURCES test_linear_contact.cpp OUTPUT_DIRECTORY ${test_plugin_dir})
+tribosim_add_plugin(contact.test_input_error SOURCES test_input_error.cpp OUTPUT_DIRECTORY ${test_plugin_dir})
 tribosim_add_plugin(thermal.test_map SOURCES test_map.cpp OUTPUT_DIRECTORY ${test_plugin_dir})
 target_compile_definitions(thermal_test_map PRIVATE TEST_MAP_KIND=1)
 tribosim_add_plugin(friction.test_map SOURCES test_map.cpp OUTPUT_DIRECTORY ${test_plugin_dir})
@@ -22,5 +23,5 @@ add_library(duplicate_test_constant MODULE test_constant_surface.cpp)
 target_link_libraries(duplicate_test_constant PRIVATE tribosim::sdk)
 set_target_properties(duplicate_test_constant PROPERTIES PREFIX "" OUTPUT_NAME surface.test_constant
                       LIBRARY_OUTPUT_DIRECTORY ${duplicate_plugin_dir})
-add_custom_target(test_plugins DEPENDS surface_test_constant contact_test_linear thermal_test_map friction_test_map
+add_custom_target(test_plugins DEPENDS surface_test_constant contact_test_linear contact_test_input_error thermal_test_map friction_test_map
                   wear_test_uniform criterion_test_threshold contact_test_abi_mismatch duplicate_test_constant)

@@ -27,6 +27,15 @@ public:
         : InputError(parameter, message) {}
 };
 
+// A problem of the scene found by a plugin (a material property it needs, a body it cannot
+// use). `key` is the path inside the scene ("bodies.upper.material"); the kernel reports it at
+// "scene.<key>", not under the node. Any InputError whose where() starts with "scene." is
+// reported the same way.
+class SceneError : public InputError {
+public:
+    SceneError(const std::string& key, const std::string& message) : InputError("scene." + key, message) {}
+};
+
 // A solver stopped before reaching its tolerance. Reported with exit code 3.
 class ConvergenceError : public std::runtime_error {
 public:
