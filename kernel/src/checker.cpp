@@ -44,81 +44,96 @@ const json* ObjectChecker::get(const std::string& key) const {
     return it == object_->end() ? nullptr : &*it;
 }
 
-std::optional<double> ObjectChecker::number(const std::string& key, bool required, const std::string& unit,
-                                            double minimum, double maximum, bool exclusive_minimum) {
-    const json* value = get(key);
-    if (!value) {
-        if (required && object_) missing(key);
+std::optional<double> check_number(const json& value, const std::string& path, const std::string& unit,
+                                   const Range& range, Diagnostics& diagnostics) {
+    if (!value.is_number()) {
+        diagnostics.error(path, "must be a number" + (unit.empty() ? "" : " (" + unit + ")") + ", not " +
+                                    type_name(value));
         return std::nullopt;
     }
-    if (!value->is_number()) {
-        diagnostics_.error(path(key), "must be a number" + (unit.empty() ? "" : " (" + unit + ")") + ", not " +
-                                          type_name(*value));
-        return std::nullopt;
-    }
-    double number = value->get<double>();
-    if (auto problem = range_problem(number, minimum, maximum, exclusive_minimum, unit); !problem.empty()) {
-        diagnostics_.error(path(key), problem);
+    double number = value.get<double>();
+    if (auto problem = range_problem(number, range.minimum, range.maximum, range.exclusive_minimum, unit);
+        !problem.empty()) {
+        diagnostics.error(path, problem);
         return std::nullopt;
     }
     return number;
 }
 
-std::optional<long long> ObjectChecker::integer(const std::string& key, bool required, long long minimum,
-                                                long long maximum) {
-    const json* value = get(key);
-    if (!value) {
-        if (required && object_) missing(key);
-        return std::nullopt;
-    }
-    bool integral = value->is_number_integer() ||
-                    (value->is_number_float() && std::floor(value->get<double>()) == value->get<double>());
+std::optional<long long> check_integer(const json& value, const std::string& path, const Range& range,
+                                       Diagnostics& diagnostics) {
+    bool integral = value.is_number_integer() ||
+                    (value.is_number_float() && std::floor(value.get<double>()) == value.get<double>());
     if (!integral) {
-        diagnostics_.error(path(key), "must be an integer, not " + type_name(*value));
+        diagnostics.error(path, "must be an integer, not " + type_name(value));
         return std::nullopt;
     }
-    long long number = value->is_number_integer() ? value->get<long long>()
-                                                  : static_cast<long long>(value->get<double>());
-    if (number < minimum || number > maximum) {
-        diagnostics_.error(path(key), "value " + std::to_string(number) + " is out of range [" +
-                                          std::to_string(minimum) + ", " + std::to_string(maximum) + "]");
+    long long number = value.is_number_integer() ? value.get<long long>() : static_cast<long long>(value.get<double>());
+    if (auto problem = range_problem(static_cast<double>(number), range.minimum, range.maximum,
+                                     range.exclusive_minimum, "");
+        !problem.empty()) {
+        diagnostics.error(path, problem);
         return std::nullopt;
     }
     return number;
 }
 
-std::optional<std::string> ObjectChecker::string(const std::string& key, bool required,
-                                                 const std::vector<std::string>& choices) {
-    const json* value = get(key);
-    if (!value) {
-        if (required && object_) missing(key);
+std::optional<std::string> check_string(const json& value, const std::string& path,
+                                        const std::vector<std::string>& choices, Diagnostics& diagnostics) {
+    if (!value.is_string()) {
+        diagnostics.error(path, "must be a string, not " + type_name(value));
         return std::nullopt;
     }
-    if (!value->is_string()) {
-        diagnostics_.error(path(key), "must be a string, not " + type_name(*value));
-        return std::nullopt;
-    }
-    std::string text = value->get<std::string>();
+    std::string text = value.get<std::string>();
     if (!choices.empty() && std::find(choices.begin(), choices.end(), text) == choices.end()) {
         std::string list;
         for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-        diagnostics_.error(path(key), "'" + text + "' is not one of: " + list + suggestion(text, choices));
+        diagnostics.error(path, "'" + text + "' is not one of: " + list + suggestion(text, choices));
         return std::nullopt;
     }
     return text;
 }
 
-std::optional<bool> ObjectChecker::boolean(const std::string& key, bool required) {
+std::optional<bool> check_boolean(const json& value, const std::string& path, Diagnostics& diagnostics) {
+    if (!value.is_boolean()) {
+        diagnostics.error(path, "must be true or false, not " + type_name(value));
+        return std::nullopt;
+    }
+    return value.get<bool>();
+}
+
+const json* ObjectChecker::present(const std::string& key, bool required) {
     const json* value = get(key);
-    if (!value) {
-        if (required && object_) missing(key);
-        return std::nullopt;
-    }
-    if (!value->is_boolean()) {
-        diagnostics_.error(path(key), "must be true or false, not " + type_name(*value));
-        return std::nullopt;
-    }
-    return value->get<bool>();
+    if (!value && required && object_) missing(key);
+    return value;
+}
+
+std::optional<double> ObjectChecker::number(const std::string& key, bool required, const std::string& unit,
+                                            double minimum, double maximum, bool exclusive_minimum) {
+    const json* value = present(key, required);
+    if (!value) return std::nullopt;
+    return check_number(*value, path(key), unit, {minimum, maximum, exclusive_minimum}, diagnostics_);
+}
+
+std::optional<long long> ObjectChecker::integer(const std::string& key, bool required, long long minimum,
+                                                long long maximum) {
+    const json* value = present(key, required);
+    if (!value) return std::nullopt;
+    return check_integer(*value, path(key),
+                                     {static_cast<double>(minimum), static_cast<double>(maximum), false}, diagnostics_);
+}
+
+std::optional<std::string> ObjectChecker::string(const std::string& key, bool required,
+                                                 const std::vector<std::string>& choices) {
+    const json* value = present(key, required);
+    if (!value) return std::nullopt;
+    return check_string(*value, path(key), choices, diagnostics_);
+}
+
+std::optional<bool> ObjectChecker::boolean(const std::string& key, bool required) {
+    const json* value = present(key, required);
+    if (!value) return std::nullopt;
+    return check_boolean(*value, path(key), diagnostics_);
 }
 
 }  // namespace tribosim::kernel

@@ -8,6 +8,7 @@
 
 #include "diagnostics.hpp"
 #include "json_util.hpp"
+#include "tribosim/params.hpp"
 
 namespace tribosim::kernel {
 
@@ -38,6 +39,8 @@ public:
     void missing(const std::string& key) { diagnostics_.error(path(key), "required key is missing"); }
 
 private:
+    // The value of `key`, or null (reported as missing when required).
+    const json* present(const std::string& key, bool required);
     const json* object_ = nullptr;
     std::string path_;
     Diagnostics& diagnostics_;
@@ -46,5 +49,15 @@ private:
 // Checks a number against a range; returns the message or "" when fine.
 std::string range_problem(double value, double minimum, double maximum, bool exclusive_minimum,
                           const std::string& unit);
+
+// The one value checker, for workflow keys (ObjectChecker) and plugin parameters (the
+// schema's ParamSpec): each records a problem at `path` and returns nothing, or the value.
+std::optional<double> check_number(const json& value, const std::string& path, const std::string& unit,
+                                   const Range& range, Diagnostics& diagnostics);
+std::optional<long long> check_integer(const json& value, const std::string& path, const Range& range,
+                                       Diagnostics& diagnostics);
+std::optional<std::string> check_string(const json& value, const std::string& path,
+                                        const std::vector<std::string>& choices, Diagnostics& diagnostics);
+std::optional<bool> check_boolean(const json& value, const std::string& path, Diagnostics& diagnostics);
 
 }  // namespace tribosim::kernel

@@ -49,7 +49,10 @@ std::string Model::dot() const {
 namespace {
 
 
-// Checks one parameter value against its spec; returns the typed value or records an error.
+Range range_of(const ParamSpec& spec) { return {spec.minimum, spec.maximum, spec.exclusive_minimum}; }
+
+// Checks one parameter value against its spec with the value checker of checker.hpp; returns
+// the typed value or records an error.
 ParamValue check_param(const ParamSpec& spec, const json& value, const std::string& path, const Workflow& workflow,
                        Diagnostics& diagnostics) {
     auto fail = [&](const std::string& message) {
@@ -58,37 +61,20 @@ ParamValue check_param(const ParamSpec& spec, const json& value, const std::stri
     };
     switch (spec.type) {
         case ParamType::number: {
-            if (!value.is_number())
-                return fail("must be a number" + (spec.unit.empty() ? "" : " (" + spec.unit + ")") + ", not " +
-                            type_name(value));
-            double number = value.get<double>();
-            auto problem = range_problem(number, spec.minimum, spec.maximum, spec.exclusive_minimum, spec.unit);
-            if (!problem.empty()) return fail(problem);
-            return number;
+            auto number = check_number(value, path, spec.unit, range_of(spec), diagnostics);
+            return number ? ParamValue(*number) : ParamValue{};
         }
         case ParamType::integer: {
-            bool integral = value.is_number_integer() ||
-                            (value.is_number_float() && std::floor(value.get<double>()) == value.get<double>());
-            if (!integral) return fail("must be an integer, not " + type_name(value));
-            long long number = value.is_number_integer() ? value.get<long long>()
-                                                         : static_cast<long long>(value.get<double>());
-            auto problem = range_problem(static_cast<double>(number), spec.minimum, spec.maximum,
-                                         spec.exclusive_minimum, "");
-            if (!problem.empty()) return fail(problem);
-            return number;
+            auto number = check_integer(value, path, range_of(spec), diagnostics);
+            return number ? ParamValue(*number) : ParamValue{};
         }
-        case ParamType::boolean:
-            if (!value.is_boolean()) return fail("must be true or false, not " + type_name(value));
-            return value.get<bool>();
+        case ParamType::boolean: {
+            auto flag = check_boolean(value, path, diagnostics);
+            return flag ? ParamValue(*flag) : ParamValue{};
+        }
         case ParamType::string: {
-            if (!value.is_string()) return fail("must be a string, not " + type_name(value));
-            std::string text = value.get<std::string>();
-            if (!spec.choices.empty() && std::find(spec.choices.begin(), spec.choices.end(), text) == spec.choices.end()) {
-                std::string list;
-                for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
-                return fail("'" + text + "' is not one of: " + list + suggestion(text, spec.choices));
-            }
-            return text;
+            auto text = check_string(value, path, spec.choices, diagnostics);
+            return text ? ParamValue(*text) : ParamValue{};
         }
         case ParamType::number_list: {
             if (!value.is_array()) return fail("must be a list of numbers");
