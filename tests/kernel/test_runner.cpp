@@ -2,13 +2,15 @@
 // an InputError raised inside a node's run() is bad input (status bad_input, exit code 2);
 // a scene problem found by a plugin is reported at the scene key; coupled groups are steps
 // of the order by their index; loop events reach observers; each node logs under its own
-// name "node.<id>" into the run's log. (docs/workflows.md, docs/architecture.md)
+// name "node.<id>" into the run's log; workflow keys and plugin parameters share one value
+// checker and its messages. (docs/workflows.md, docs/architecture.md)
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include <spdlog/sinks/ostream_sink.h>
 
+#include "checker.hpp"
 #include "cli.hpp"
 #include "model.hpp"
 #include "runner.hpp"
@@ -137,4 +139,30 @@ TEST_CASE("each node logs under its own name into the run's sinks") {
     std::string log = read_file(out + "/log.txt");
     CHECK_THAT(log, Catch::Contains("[workflow] [info] workflow "));
     CHECK_THAT(log, Catch::Contains("[registry] [debug] contact: contact.test_linear 1.0.0 from "));
+}
+
+TEST_CASE("workflow keys and plugin parameters are checked by one value checker, with one message") {
+    Diagnostics diagnostics;
+    const json loop = json::object({{"increments", 0}});
+    ObjectChecker checker(loop, "loop", diagnostics, {"increments"});
+    CHECK_FALSE(checker.integer("increments", true, 1, 1000000));
+    CHECK_FALSE(check_integer(json(0), "nodes.x.params.n", {1, 1e9}, diagnostics));
+    REQUIRE(diagnostics.list().size() == 2);
+    CHECK(diagnostics.list()[0].where == "loop.increments");
+    CHECK(diagnostics.list()[0].message == "value 0 is out of range: must be >= 1");
+    CHECK(diagnostics.list()[1].message == diagnostics.list()[0].message);
+    CHECK(check_number(json(2.5), "k", "Pa", {0, 1e9, true}, diagnostics) == 2.5);
+    CHECK(check_integer(json(3.0), "n", {}, diagnostics) == 3);
+    CHECK(diagnostics.list().size() == 2);
+
+    CliResult key = run_tribosim("validate " + shell_quote(kWorkflows + "/base.json") + " --set loop.increments=0",
+                                 kPlugins);
+    CliResult parameter = run_tribosim("validate " + shell_quote(kWorkflows + "/base.json") +
+                                           " --set nodes.contact.params.fail_at_increment=-1",
+                                       kPlugins);
+    CHECK(key.exit_code == 2);
+    CHECK(parameter.exit_code == 2);
+    CHECK_THAT(key.output, Catch::Contains("loop.increments: value 0 is out of range: must be >= 1"));
+    CHECK_THAT(parameter.output,
+               Catch::Contains("nodes.contact.params.fail_at_increment: value -1 is out of range: must be >= 0"));
 }
