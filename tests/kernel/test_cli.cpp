@@ -390,7 +390,8 @@ TEST_CASE("tribosim plugins --json shows what a plugin reads and writes where pa
     for (const auto& plugin : listing["plugins"]) io[plugin["name"].get<std::string>()] = plugin["io"];
     // body names of the scene appear as <body1>, <body2>; the 'configure' failure mode is not counted
     CHECK(io["contact.test_linear"] == json::parse(R"({"reads": ["height.<body1>", "height.<body2>"],
-        "optional_reads": [], "lagged_reads": ["wear_depth.<body2>"], "writes": ["pressure"], "adds": []})"));
+        "optional_reads": [], "lagged_reads": ["wear_depth.<body2>"], "writes": ["pressure"], "adds": [],
+        "accumulates": []})"));
     CHECK(io["criterion.test_threshold"]["reads"] == json::array({"pressure"}));
     // a required body parameter names the height it adds
     CHECK(io["surface.test_constant"] == "depends on parameters");
