@@ -37,16 +37,9 @@ string(REGEX MATCH "[0-9]+" TRIBOSIM_ABI_VERSION "${abi_line}")
 if(TRIBOSIM_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)
-  add_library(tribosim_catch_main STATIC tests/support/catch_main.cpp)
-  target_link_libraries(tribosim_catch_main PUBLIC Catch2::Catch2)
 endif()
 
 add_subdirectory(sdk)
-if(TRIBOSIM_BUILD_TESTS)
-  add_library(tribosim_test_support STATIC tests/support/test_context.cpp)
-  target_include_directories(tribosim_test_support PUBLIC tests/support)
-  target_link_libraries(tribosim_test_support PUBLIC tribosim::sdk Catch2::Catch2)
-endif()
 add_subdirectory(kernel)
 
 # Every folder plugins/<kind>/<name>/ with a CMakeLists.txt is a plugin; adding one needs no

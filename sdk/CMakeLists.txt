@@ -11,3 +11,4 @@ target_compile_options(tribosim_sdk PRIVATE -Wall -Wextra)
 install(TARGETS tribosim_sdk EXPORT tribosimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/tribosim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+add_subdirectory(testing)

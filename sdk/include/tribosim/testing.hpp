@@ -1,7 +1,14 @@
 #pragma once
-// A minimal in-memory NodeContext for plugin unit tests: no kernel, no workflow. Fields and
-// scalars live in maps; loop state is set directly.
+// Unit-testing a plugin without the kernel: an in-memory NodeContext (fields and scalars live in
+// maps, loop state is set directly) and access to the plugin linked into the test executable
+// through its exported entry point, exactly as the kernel's loader reaches it.
+//
+// Link the test with tribosim::testing and, for a ready-made Catch2 main, tribosim::test_main
+// (tribosim_add_plugin_test does both). This header needs no test framework.
+#include <cstdint>
 #include <map>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -67,5 +74,42 @@ Material steel();  // E = 210 GPa, nu = 0.3, K = 45 W/mK, rho = 7850 kg/m^3, c =
 
 // Configure a plugin from (name, value) pairs, filling defaults from its schema like the kernel.
 Params make_params(const ParameterSchema& schema, const std::map<std::string, ParamValue>& values);
+
+}  // namespace tribosim::testing
+
+namespace _autoaliases {
+extern "C" const void* tribosim_plugin_info;
+}
+
+namespace tribosim::testing {
+
+// The plugin whose objects are linked into this test executable, reached through its exported
+// entry point (metadata, schema, factory) as the kernel's loader would.
+inline const PluginInfo& linked_plugin_info() {
+    using Entry = const PluginInfo* (*)();
+    const auto entry = reinterpret_cast<Entry>(reinterpret_cast<std::intptr_t>(_autoaliases::tribosim_plugin_info));
+    return *entry();
+}
+
+// Creates the linked plugin through its factory, not yet configured (for tests of configure()).
+template <class Interface = ProcessNode>
+std::unique_ptr<Interface> linked_plugin() {
+    std::unique_ptr<Plugin> plugin = linked_plugin_info().create();
+    auto* typed = dynamic_cast<Interface*>(plugin.get());
+    if (typed == nullptr) throw std::logic_error("linked plugin does not implement the requested interface");
+    plugin.release();
+    return std::unique_ptr<Interface>(typed);
+}
+
+// The linked plugin's parameter schema, as the kernel validates against it.
+inline const ParameterSchema& linked_schema() { return linked_plugin_info().schema(); }
+
+// Creates the linked plugin and configures it with `values` (defaults filled from its schema).
+template <class Interface = ProcessNode>
+std::unique_ptr<Interface> configured_plugin(const std::map<std::string, ParamValue>& values, const Scene& scene) {
+    std::unique_ptr<Interface> plugin = linked_plugin<Interface>();
+    plugin->configure(make_params(linked_schema(), values), scene);
+    return plugin;
+}
 
 }  // namespace tribosim::testing

@@ -1,4 +1,4 @@
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 #include <stdexcept>
 
