@@ -8,11 +8,9 @@
 #include <fstream>
 #include <numbers>
 
-#include "../src/prescribed_contact.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
-using tribosim::contact::PrescribedContact;
 using tribosim::testing::make_params;
 using tribosim::testing::make_scene;
 using tribosim::testing::steel;
@@ -21,14 +19,14 @@ using tribosim::testing::TestContext;
 TEST_CASE("Uniform rectangle carries exactly the load", "[contact.prescribed]") {
     TestContext context(make_scene(40, 30, 1e-6, Boundary::non_periodic, steel(), steel()));
     context.load_value = 2.0;
-    PrescribedContact node;
+    auto node = testing::linked_plugin<ContactModel>();
     // half-widths not on cell boundaries: partial cells get their covered share
-    node.configure(make_params(PrescribedContact::schema(), {{"shape", std::string("uniform")},
+    node->configure(make_params(testing::linked_schema(), {{"shape", std::string("uniform")},
                                                              {"half_width_x", 7.3e-6},
                                                              {"half_width_y", 4.6e-6},
                                                              {"friction", 0.2}}),
                    context.scene());
-    node.run(context);
+    node->run(context);
     CHECK(context.scalar("load") == Approx(2.0).epsilon(1e-12));
     CHECK(context.scalar("max_pressure") == Approx(2.0 / (4.0 * 7.3e-6 * 4.6e-6)).epsilon(1e-12));
     const Field& pressure = context.fields.at("pressure");
@@ -40,9 +38,9 @@ TEST_CASE("Hertz ellipse and strip: p0 and load", "[contact.prescribed]") {
     const double a = 40e-6, b = 25e-6, load = 3.0;
     TestContext context(make_scene(200, 200, 0.5e-6, Boundary::non_periodic, steel(), steel()));
     context.load_value = load;
-    PrescribedContact node;
-    node.configure(make_params(PrescribedContact::schema(), {{"half_width_x", a}, {"half_width_y", b}}), context.scene());
-    node.run(context);
+    auto node = testing::linked_plugin<ContactModel>();
+    node->configure(make_params(testing::linked_schema(), {{"half_width_x", a}, {"half_width_y", b}}), context.scene());
+    node->run(context);
     const double p0 = 3.0 * load / (2.0 * std::numbers::pi * a * b);
     CHECK(context.scalar("max_pressure") == Approx(p0).epsilon(2e-4));  // nearest cell centre at dx/2
     CHECK(context.scalar("load") == Approx(load).epsilon(5e-3));       // midpoint sampling of a sqrt edge
@@ -50,9 +48,9 @@ TEST_CASE("Hertz ellipse and strip: p0 and load", "[contact.prescribed]") {
 
     TestContext line(make_scene(100, 8, 1e-6, Boundary::line_contact, steel(), steel()));
     line.load_value = 1.0;
-    PrescribedContact strip;
-    strip.configure(make_params(PrescribedContact::schema(), {{"half_width_x", 30e-6}, {"pressure", 1e9}}), line.scene());
-    strip.run(line);
+    auto strip = testing::linked_plugin<ContactModel>();
+    strip->configure(make_params(testing::linked_schema(), {{"half_width_x", 30e-6}, {"pressure", 1e9}}), line.scene());
+    strip->run(line);
     CHECK(line.scalar("max_pressure") == Approx(1e9 * std::sqrt(1.0 - 0.25 / 900.0)).epsilon(1e-12));
     CHECK(line.scalar("load") / line.scene().grid.length_y() ==
           Approx(std::numbers::pi / 2.0 * 1e9 * 30e-6).epsilon(5e-3));  // p0 pi a / 2 per length
@@ -64,11 +62,11 @@ TEST_CASE("Pressure from text and .npy files", "[contact.prescribed]") {
         std::ofstream text("prescribed_test.csv");
         text << "# pressure in Pa\n1e6, 2e6, 3e6\n\n4e6 5e6 6e6\n";
     }
-    PrescribedContact node;
-    node.configure(make_params(PrescribedContact::schema(),
+    auto node = testing::linked_plugin<ContactModel>();
+    node->configure(make_params(testing::linked_schema(),
                                {{"shape", std::string("file")}, {"file", std::string("prescribed_test.csv")}, {"scale", 2.0}}),
                    context.scene());
-    node.run(context);
+    node->run(context);
     CHECK(context.fields.at("pressure")(1, 2) == 12e6);
     CHECK(context.scalar("load") == Approx(42e6 * 1e-12).epsilon(1e-12));
     {
@@ -83,17 +81,17 @@ TEST_CASE("Pressure from text and .npy files", "[contact.prescribed]") {
         npy.write(header.data(), static_cast<std::streamsize>(header.size()));
         for (double v : {1.0, 4.0, 2.0, 5.0, 3.0, 6.0}) npy.write(reinterpret_cast<const char*>(&v), 8);
     }
-    PrescribedContact from_npy;
-    from_npy.configure(make_params(PrescribedContact::schema(),
+    auto from_npy = testing::linked_plugin<ContactModel>();
+    from_npy->configure(make_params(testing::linked_schema(),
                                    {{"shape", std::string("file")}, {"file", std::string("prescribed_test.npy")}}),
                        context.scene());
-    from_npy.run(context);
+    from_npy->run(context);
     CHECK(context.fields.at("pressure")(0, 1) == 2.0);
     CHECK(context.fields.at("pressure")(1, 0) == 4.0);
     // wrong size, ragged rows
     TestContext bigger(make_scene(4, 4, 1e-6, Boundary::non_periodic, steel(), steel()));
-    PrescribedContact wrong;
-    CHECK_THROWS_AS(wrong.configure(make_params(PrescribedContact::schema(), {{"shape", std::string("file")},
+    auto wrong = testing::linked_plugin<ContactModel>();
+    CHECK_THROWS_AS(wrong->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")},
                                                                               {"file", std::string("prescribed_test.csv")}}),
                                     bigger.scene()),
                     ParameterError);
@@ -101,7 +99,7 @@ TEST_CASE("Pressure from text and .npy files", "[contact.prescribed]") {
         std::ofstream text("prescribed_ragged.csv");
         text << "1 2 3\n4 5\n";
     }
-    CHECK_THROWS_WITH(wrong.configure(make_params(PrescribedContact::schema(), {{"shape", std::string("file")},
+    CHECK_THROWS_WITH(wrong->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")},
                                                                                 {"file", std::string("prescribed_ragged.csv")}}),
                                       context.scene()),
                       Catch::Contains("prescribed_ragged.csv:2"));
@@ -112,8 +110,8 @@ TEST_CASE("Pressure from text and .npy files", "[contact.prescribed]") {
 
 TEST_CASE("Missing geometry is a parameter error", "[contact.prescribed]") {
     TestContext context(make_scene(8, 8, 1e-6, Boundary::non_periodic, steel(), steel()));
-    PrescribedContact node;
-    CHECK_THROWS_AS(node.configure(make_params(PrescribedContact::schema(), {}), context.scene()), ParameterError);
-    CHECK_THROWS_AS(node.configure(make_params(PrescribedContact::schema(), {{"shape", std::string("file")}}), context.scene()),
+    auto node = testing::linked_plugin<ContactModel>();
+    CHECK_THROWS_AS(node->configure(make_params(testing::linked_schema(), {}), context.scene()), ParameterError);
+    CHECK_THROWS_AS(node->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")}}), context.scene()),
                     ParameterError);
 }

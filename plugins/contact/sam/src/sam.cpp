@@ -1,17 +1,172 @@
-#include "sam.hpp"
-
+// contact.sam: elastic-plastic normal contact by the semi-analytical method (numerics/sam.hpp):
+// Polonsky-Keer contact, a zone of cuboids with uniform plastic strain below one body's surface,
+// von Mises plasticity with Swift hardening (optionally a depth-dependent yield stress from a
+// hardness_profile node), the stress-based plasticity loop of the thesis. Equations: README.md.
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tribosim/numerics/sam.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace tribosim::contact_sam {
-
 namespace {
+
+inline const char* const kPlasticStrainNames[6] = {"plastic_strain.xx", "plastic_strain.yy", "plastic_strain.zz",
+                                                   "plastic_strain.xy", "plastic_strain.xz", "plastic_strain.yz"};
+
+class SamContact final : public ContactModel {
+public:
+    static ParameterSchema schema() {
+        return ParameterSchema()
+            .string("body", "the elastic-plastic body (empty: the second body); the other stays elastic", std::string{})
+            .boolean("counter_body_plastic",
+                     "the other body (same material) gets the same plastic displacement (x-mirrored with friction)",
+                     false)
+            .integer("depth_points", "number of cuboid layers of the plastic zone", 16, Range{1, 512})
+            .number("max_depth", "m", "depth of the plastic zone (layer thickness max_depth / depth_points)",
+                    std::nullopt, Range{0.0, 1.0, true})
+            .number("swift_b", "Pa", "Swift strength B in sigma_y = B (C + alpha e_eq)^n (thesis eq. 3-9)", 1750e6,
+                    Range{0.0, 1e12, true})
+            .number("swift_c", "1", "Swift offset C (in units of e_eq / alpha, micro-strain for alpha = 1e6)", 16.0,
+                    Range{0.0, 1e12, true})
+            .number("swift_n", "1", "Swift exponent n (0: perfectly plastic)", 0.067, Range{0.0, 1.0})
+            .number("swift_alpha", "1", "alpha: scale of e_eq in the Swift law (1e6: micro-strain)", 1e6,
+                    Range{0.0, 1e12, true})
+            .number("yield_stress", "Pa",
+                    "initial yield stress; the Swift law then scales it: Y (C + alpha e)^n / C^n (0: B C^n)", 0.0,
+                    Range{0.0, 1e12})
+            .node("hardness_profile", "hardness_profile",
+                  "depth-dependent initial yield stress (replaces yield_stress); Swift hardening scales it", false)
+            .number("friction", "1", "friction coefficient mu (shear traction mu p) when no friction_coefficient field",
+                    0.0, Range{0.0, 2.0})
+            .number("tolerance", "1", "Polonsky-Keer tolerance on the relative pressure change", 1e-10,
+                    Range{0.0, 1.0, true})
+            .integer("max_iterations", "Polonsky-Keer iterations per contact solve", 10000, Range{1, 10000000})
+            .number("yield_tolerance", "1", "accepted relative overshoot of the yield surface (eq. 3-8)", 1e-3,
+                    Range{0.0, 1.0, true})
+            .integer("max_plastic_iterations", "return-mapping passes per contact solve", 300, Range{1, 100000})
+            .number("contact_tolerance", "1", "relative change of the plastic displacement ending the contact loop",
+                    1e-4, Range{0.0, 1.0, true})
+            .integer("max_contact_iterations", "contact solves per load step", 30, Range{1, 10000})
+            .integer("load_steps", "sub-steps from the previous increment's load to this one", 1, Range{1, 10000})
+            .boolean("nested_loops",
+                     "thesis Fig. 3-2: a full plasticity loop per contact solve (slower); else one interleaved loop",
+                     false)
+            .number("validity_limit", "1", "equivalent plastic strain beyond which the SAM is not valid (thesis 3.1)",
+                    0.1, Range{0.0, 10.0, true})
+            .boolean("allow_beyond_validity", "continue (with a warning) beyond validity_limit", false);
+    }
+
+    void configure(const Params& params, const Scene& scene) override {
+        const std::string& body = params.string("body");
+        plastic_body_ = 1;
+        if (!body.empty()) {
+            try {
+                plastic_body_ = scene.body_index(body);
+            } catch (const std::out_of_range&) {
+                throw ParameterError("body", "no body named '" + body + "' in the scene");
+            }
+        }
+        if (scene.grid.boundary != Boundary::non_periodic)
+            throw ParameterError("body", "contact.sam supports non_periodic grids only (the eigenstrain zone is isolated)");
+        const Material& m1 = scene.bodies[0].material;
+        const Material& m2 = scene.bodies[1].material;
+        for (const Material* m : {&m1, &m2})
+            if (!(m->youngs_modulus > 0.0) || !(m->poisson_ratio > -1.0 && m->poisson_ratio < 0.5))
+                throw ParameterError("body", "material '" + m->name + "' needs E > 0 and -1 < nu < 0.5");
+        materials_ = numerics::ElasticPair{m1.youngs_modulus, m1.poisson_ratio, m2.youngs_modulus, m2.poisson_ratio};
+        settings_ = numerics::SamSettings{};
+        settings_.counter_body_plastic = params.boolean("counter_body_plastic");
+        if (settings_.counter_body_plastic &&
+            (m1.youngs_modulus != m2.youngs_modulus || m1.poisson_ratio != m2.poisson_ratio))
+            throw ParameterError("counter_body_plastic", "needs both bodies of the same elastic constants");
+        settings_.layers = static_cast<int>(params.integer("depth_points"));
+        settings_.max_depth = params.number("max_depth");
+        hardening_ = numerics::SwiftHardening{params.number("swift_b"), params.number("swift_c"),
+                                              params.number("swift_n"), params.number("swift_alpha")};
+        const double yield = params.number("yield_stress");
+        profile_ = nullptr;
+        if (params.has_node("hardness_profile") && !params.node_id("hardness_profile").empty()) {
+            if (yield > 0.0) throw ParameterError("yield_stress", "give yield_stress or hardness_profile, not both");
+            profile_ = &params.node<HardnessProfile>("hardness_profile");
+        }
+        yield_stress_ = yield;
+        settings_.friction = params.number("friction");
+        settings_.contact.tolerance = params.number("tolerance");
+        settings_.contact.max_iterations = static_cast<int>(params.integer("max_iterations"));
+        settings_.yield_tolerance = params.number("yield_tolerance");
+        settings_.max_plastic_iterations = static_cast<int>(params.integer("max_plastic_iterations"));
+        settings_.contact_tolerance = params.number("contact_tolerance");
+        settings_.max_contact_iterations = static_cast<int>(params.integer("max_contact_iterations"));
+        settings_.load_steps = static_cast<int>(params.integer("load_steps"));
+        settings_.nested_loops = params.boolean("nested_loops");
+        validity_limit_ = params.number("validity_limit");
+        allow_beyond_validity_ = params.boolean("allow_beyond_validity");
+        // without permission the loops stop as soon as the strain leaves the valid range; with
+        // it they go on to 10 x the limit (a surface zone then tends to collapse and diverge)
+        settings_.strain_limit = allow_beyond_validity_ ? 10.0 * validity_limit_ : validity_limit_;
+        // q acts on the second body along the sliding direction of the first relative to it
+        const double sliding = scene.sliding_speed();
+        const double direction = sliding < 0.0 ? -1.0 : 1.0;
+        traction_direction_ = direction;
+        settings_.traction_sign = plastic_body_ == 1 ? direction : -direction;
+        scene_ = scene;
+        solver_.reset();
+        start_increment_ = -1;
+    }
+
+    NodeIo io() const override {
+        std::vector<std::string> optional_reads;
+        for (const auto& b : scene_.bodies) {
+            optional_reads.push_back("height." + b.name);
+            optional_reads.push_back("wear_depth." + b.name);
+        }
+        optional_reads.push_back("friction_coefficient");
+        std::vector<std::string> writes{"pressure",     "gap",        "normal_displacement",
+                                        "contact_mask", "shear_traction", "plastic_displacement",
+                                        "equivalent_plastic_strain", "von_mises"};
+        writes.insert(writes.end(), std::begin(kPlasticStrainNames), std::end(kPlasticStrainNames));
+        return {.optional_reads = optional_reads, .writes = writes};
+    }
+
+    void run(NodeContext& context) override;
+
+    // for tests and benchmarks
+    const numerics::SamSolver* solver() const { return solver_.get(); }
+
+private:
+    void ensure_solver();
+    void load_start_state(NodeContext& context);
+    void write_outputs(NodeContext& context, const numerics::SamResult& result);
+
+    Scene scene_;
+    int plastic_body_ = 1;
+    numerics::ElasticPair materials_;
+    numerics::SamSettings settings_;
+    numerics::SwiftHardening hardening_;
+    const HardnessProfile* profile_ = nullptr;
+    double yield_stress_ = 0.0;
+    double validity_limit_ = 0.1;
+    bool allow_beyond_validity_ = false;
+    double traction_direction_ = 1.0;
+    std::unique_ptr<numerics::SamSolver> solver_;
+    numerics::PlasticState start_state_, state_;
+    int start_increment_ = -1;
+    double start_load_ = 0.0, last_load_ = 0.0;
+    Field separation_, pressure_, shear_output_;
+};
+
 std::string format(double value) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%.4g", value);
     return buffer;
 }
-}  // namespace
 
 void SamContact::ensure_solver() {
     if (solver_) return;
@@ -167,6 +322,7 @@ void SamContact::write_outputs(NodeContext& context, const numerics::SamResult& 
     context.set_scalar("max_von_mises", max_von_mises);
 }
 
+}  // namespace
 }  // namespace tribosim::contact_sam
 
 TRIBOSIM_PLUGIN(tribosim::contact_sam::SamContact, "sam", "1.0.0",

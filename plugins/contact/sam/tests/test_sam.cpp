@@ -8,9 +8,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "test_context.hpp"
-
-#include "../src/sam.hpp"
+#include "tribosim/numerics/sam.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 
@@ -57,7 +56,7 @@ struct Case {
 
 struct Setup {
     testing::TestContext context;
-    contact_sam::SamContact node;
+    std::unique_ptr<ContactModel> node;
 };
 
 // a sphere on a flat of the same steel, grid over +-1.6 a(load_for_grid), zone 1.0 a deep
@@ -67,12 +66,12 @@ std::unique_ptr<Setup> make_setup(double load_for_grid, std::map<std::string, Pa
     const double a = hertz.contact_radius(load_for_grid);
     const double spacing = 3.2 * a / n;
     Scene scene = testing::make_scene(n, n, spacing, Boundary::non_periodic, testing::steel(), testing::steel());
-    auto setup = std::make_unique<Setup>(Setup{testing::TestContext(scene), contact_sam::SamContact()});
+    auto setup = std::make_unique<Setup>(Setup{testing::TestContext(scene), testing::linked_plugin<ContactModel>()});
     values.emplace("max_depth", 1.0 * a);
     values.emplace("depth_points", static_cast<long long>(layers));
-    Params params = testing::make_params(contact_sam::SamContact::schema(), values);
+    Params params = testing::make_params(testing::linked_schema(), values);
     if (profile) params.set_node("hardness_profile", "profile", profile);
-    setup->node.configure(params, scene);
+    setup->node->configure(params, scene);
     Field height(n, n);
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
@@ -95,8 +94,10 @@ public:
     void configure(const Params&, const Scene&) override {}
     double hardness(double depth) const override { return 3.0 * yield_stress(depth); }
     double yield_stress(double depth) const override {
+        queried_depths.push_back(depth);
         return depth >= thickness_ ? bulk_ : surface_ + (bulk_ - surface_) * depth / thickness_;
     }
+    mutable std::vector<double> queried_depths;  // where the node sampled the profile
 
 private:
     double surface_, bulk_, thickness_;
@@ -121,7 +122,7 @@ TEST_CASE("contact.sam: elastic below first yield, no plasticity loop") {
     const double load = 0.9 * hertz.first_yield_load;
     auto setup = make_setup(load, {});
     setup->context.load_value = load;
-    setup->node.run(setup->context);
+    setup->node->run(setup->context);
     const auto& c = setup->context;
     CHECK(c.scalar("plastic_iterations") == 0);
     CHECK(c.scalar("max_equivalent_plastic_strain") == 0.0);
@@ -140,7 +141,7 @@ TEST_CASE("contact.sam: plasticity starts at the first-yield load, at 0.48 a") {
         const double load = factor * hertz.first_yield_load;
         auto setup = make_setup(load, {});
         setup->context.load_value = load;
-        setup->node.run(setup->context);
+        setup->node->run(setup->context);
         const auto& c = setup->context;
         INFO("load / F_c = " << factor);
         if (factor < 1.0) {
@@ -161,17 +162,20 @@ TEST_CASE("contact.sam: the converged state lies on the yield surface where it y
     INFO("nested loops " << nested);
     auto setup = make_setup(load, {{"yield_tolerance", 1e-3}, {"nested_loops", nested}});
     setup->context.load_value = load;
-    setup->node.run(setup->context);
+    setup->node->run(setup->context);
     const auto& c = setup->context;
-    const auto* solver = setup->node.solver();
-    REQUIRE(solver);
+    // the solver's yield surface: the Swift law scaled to the layer's initial yield stress B C^n
+    const numerics::SwiftHardening swift;
+    const auto yield_stress = [&](double strain) {
+        return swift.yield_stress(0.0) * swift.yield_stress(strain) / (swift.strength * std::pow(swift.offset, swift.exponent));
+    };
     const VolumeField& eq = c.volume("equivalent_plastic_strain");
     const VolumeField& vm = c.volume("von_mises");
     double worst_outside = 0.0, worst_plastic = 0.0, trace = 0.0, magnitude = 0.0;
     for (int k = 0; k < eq.nz(); ++k)
         for (int i = 0; i < 24; ++i)
             for (int j = 0; j < 24; ++j) {
-                const double yield = solver->yield_stress(k, eq.layers[k](i, j));
+                const double yield = yield_stress(eq.layers[k](i, j));
                 worst_outside = std::max(worst_outside, vm.layers[k](i, j) / yield - 1.0);
                 if (eq.layers[k](i, j) > 0.0) worst_plastic = std::max(worst_plastic, std::abs(vm.layers[k](i, j) / yield - 1.0));
                 trace += c.volume("plastic_strain.xx").layers[k](i, j) + c.volume("plastic_strain.yy").layers[k](i, j) +
@@ -199,20 +203,20 @@ TEST_CASE("contact.sam: plastic strain is carried between increments") {
     const double f1 = 2.0 * hertz.first_yield_load, f2 = 4.0 * hertz.first_yield_load;
     auto incremental = make_setup(f2, {});
     incremental->context.load_value = f1;
-    incremental->node.run(incremental->context);
+    incremental->node->run(incremental->context);
     const double first = incremental->context.scalar("max_equivalent_plastic_strain");
     incremental->context.increment_value = 1;
     incremental->context.load_value = f2;
-    incremental->node.run(incremental->context);
+    incremental->node->run(incremental->context);
     // a second pass of the same increment (coupling iteration) restarts from the same state
     const double second = incremental->context.scalar("max_equivalent_plastic_strain");
-    incremental->node.run(incremental->context);
+    incremental->node->run(incremental->context);
     CHECK(incremental->context.scalar("max_equivalent_plastic_strain") == Approx(second).epsilon(1e-10));
     CHECK(second > first);
 
     auto stepped = make_setup(f2, {{"load_steps", 2LL}});
     stepped->context.load_value = f2;
-    stepped->node.run(stepped->context);
+    stepped->node->run(stepped->context);
     CHECK(stepped->context.scalar("max_equivalent_plastic_strain") == Approx(second).epsilon(1e-3));
     CHECK(stepped->context.scalar("residual_depth") == Approx(incremental->context.scalar("residual_depth")).epsilon(1e-3));
 }
@@ -225,7 +229,7 @@ TEST_CASE("contact.sam: friction moves the plastic zone towards the surface") {
     for (double mu : {0.0, 0.4}) {
         auto setup = make_setup(load, {{"friction", mu}});
         setup->context.load_value = load;
-        setup->node.run(setup->context);
+        setup->node->run(setup->context);
         depth[index++] = setup->context.scalar("depth_max_equivalent_plastic_strain");
         CHECK(setup->context.field("shear_traction").maxCoeff() == Approx(mu * setup->context.field("pressure").maxCoeff()));
     }
@@ -242,16 +246,18 @@ TEST_CASE("contact.sam: a depth-dependent yield stress from a hardness profile n
     const LinearProfile soft(0.4 * hertz.yield, hertz.yield, 0.3 * a);
     auto setup = make_setup(load, {}, 24, 12, &soft);
     setup->context.load_value = load;
-    setup->node.run(setup->context);
-    const auto* solver = setup->node.solver();
-    CHECK(solver->initial_yield_stress(0) == Approx(soft.yield_stress(a / 24.0)));
-    CHECK(solver->initial_yield_stress(11) == Approx(hertz.yield));
+    setup->node->run(setup->context);
+    // the initial yield stress of each layer is the profile at the layer's centre (k + 1/2) a / 12
+    REQUIRE(soft.queried_depths.size() >= 12);
+    CHECK(soft.queried_depths[0] == Approx(a / 24.0));
+    CHECK(soft.queried_depths[11] == Approx(11.5 * a / 12.0));
+    CHECK(soft.yield_stress(soft.queried_depths[11]) == Approx(hertz.yield));
     CHECK(setup->context.scalar("depth_max_equivalent_plastic_strain") < 0.3 * a);
     // and yield_stress together with a profile is rejected
-    contact_sam::SamContact node;
-    Params params = testing::make_params(contact_sam::SamContact::schema(), {{"max_depth", a}, {"yield_stress", 1e9}});
+    auto node = testing::linked_plugin<ContactModel>();
+    Params params = testing::make_params(testing::linked_schema(), {{"max_depth", a}, {"yield_stress", 1e9}});
     params.set_node("hardness_profile", "profile", &soft);
-    CHECK_THROWS_AS(node.configure(params, setup->context.scene()), ParameterError);
+    CHECK_THROWS_AS(node->configure(params, setup->context.scene()), ParameterError);
 }
 
 TEST_CASE("contact.sam: beyond the validity limit and non-convergence are reported, never NaN") {
@@ -260,14 +266,14 @@ TEST_CASE("contact.sam: beyond the validity limit and non-convergence are report
     {
         auto setup = make_setup(load, {{"validity_limit", 1e-3}});
         setup->context.load_value = load;
-        CHECK_THROWS_AS(setup->node.run(setup->context), ConvergenceError);
+        CHECK_THROWS_AS(setup->node->run(setup->context), ConvergenceError);
         CHECK_FALSE(setup->context.converged);
     }
     {
         // allowed: continues up to 10 x the limit, with a warning
         auto setup = make_setup(load, {{"validity_limit", 1e-3}, {"allow_beyond_validity", true}});
         setup->context.load_value = load;
-        setup->node.run(setup->context);
+        setup->node->run(setup->context);
         bool warned = false;
         for (const auto& w : setup->context.warnings) warned = warned || w.find("validity limit") != std::string::npos;
         CHECK(warned);
@@ -277,7 +283,7 @@ TEST_CASE("contact.sam: beyond the validity limit and non-convergence are report
         auto setup = make_setup(load, {{"max_plastic_iterations", 1LL}});
         setup->context.load_value = load;
         try {
-            setup->node.run(setup->context);
+            setup->node->run(setup->context);
             FAIL("expected a ConvergenceError");
         } catch (const ConvergenceError& error) {
             CHECK(std::isfinite(error.residual()));

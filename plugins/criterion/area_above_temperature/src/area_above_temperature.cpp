@@ -1,6 +1,30 @@
-#include "area_above_temperature.hpp"
+// criterion.area_above_temperature: failed when more than `fraction` of the contact area is
+// above the critical temperature (Paper C).
+#include <string>
+#include <vector>
+
+#include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace tribosim::criterion {
+namespace {
+
+class AreaAboveTemperature : public Criterion {
+public:
+    static ParameterSchema schema();
+    void configure(const Params& params, const Scene& scene) override;
+    NodeIo io() const override;
+    void run(NodeContext& context) override;
+
+private:
+    double critical_temperature_ = 0.0;  // K
+    double fraction_ = 0.1;
+    bool latch_ = true;
+    double cell_area_ = 0.0;             // m^2
+    std::vector<std::string> temperature_fields_;
+    Field temperature_;
+    numerics::FailureLatch failure_latch_;
+};
 
 ParameterSchema AreaAboveTemperature::schema() {
     return ParameterSchema()
@@ -22,10 +46,9 @@ void AreaAboveTemperature::configure(const Params& params, const Scene& scene) {
 }
 
 NodeIo AreaAboveTemperature::io() const {
-    NodeIo io;
-    io.reads = temperature_fields_;
-    io.reads.push_back("contact_mask");
-    return io;
+    std::vector<std::string> reads = temperature_fields_;
+    reads.push_back("contact_mask");
+    return {.reads = reads};
 }
 
 void AreaAboveTemperature::run(NodeContext& context) {
@@ -48,6 +71,7 @@ void AreaAboveTemperature::run(NodeContext& context) {
     context.set_scalar("first_failed_increment", failure_latch_.first_failed_increment());
 }
 
+}  // namespace
 }  // namespace tribosim::criterion
 
 TRIBOSIM_PLUGIN(tribosim::criterion::AreaAboveTemperature, "area_above_temperature", "1.0.0",

@@ -3,12 +3,10 @@
 // `fraction`; the latch keeps a failure for the rest of the run.
 #include <catch2/catch.hpp>
 
-#include "../src/area_above_temperature.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
-using tribosim::criterion::AreaAboveTemperature;
 
 namespace {
 
@@ -21,10 +19,10 @@ Scene pin_on_disk() {
     return scene;
 }
 
-AreaAboveTemperature configured(const Scene& scene, std::map<std::string, ParamValue> values) {
+std::unique_ptr<Criterion> configured(const Scene& scene, std::map<std::string, ParamValue> values) {
     values.emplace("critical_temperature", kCritical);
-    AreaAboveTemperature criterion;
-    criterion.configure(make_params(AreaAboveTemperature::schema(), values), scene);
+    auto criterion = testing::linked_plugin<Criterion>();
+    criterion->configure(make_params(testing::linked_schema(), values), scene);
     return criterion;
 }
 
@@ -51,12 +49,12 @@ void fill(TestContext& context) {
 TEST_CASE("area criterion counts contact cells above T_crit exactly", "[criterion.area_above_temperature]") {
     Scene scene = pin_on_disk();
     auto criterion = configured(scene, {});
-    NodeIo io = criterion.io();
+    NodeIo io = criterion->io();
     CHECK(io.reads == std::vector<std::string>{"temperature.pin", "temperature.disk", "contact_mask"});
     CHECK(io.writes.empty());
     TestContext context(scene);
     fill(context);
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("area_fraction_above") == Approx(3.0 / 20.0).epsilon(1e-15));
     CHECK(context.scalar("failed") == 1.0);
     CHECK(context.scalar("margin") == Approx(0.1 - 0.15).epsilon(1e-14));
@@ -68,7 +66,7 @@ TEST_CASE("area criterion counts contact cells above T_crit exactly", "[criterio
     auto lenient = configured(scene, {{"fraction", 0.2}});
     TestContext second(scene);
     fill(second);
-    lenient.run(second);
+    lenient->run(second);
     CHECK(second.scalar("failed") == 0.0);
     CHECK(second.scalar("margin") == Approx(0.05).epsilon(1e-14));
     CHECK(second.scalar("margin") > 0.0);
@@ -77,17 +75,17 @@ TEST_CASE("area criterion counts contact cells above T_crit exactly", "[criterio
     auto exact = configured(scene, {{"fraction", 0.15}});  // "more than": equal does not fail
     TestContext third(scene);
     fill(third);
-    exact.run(third);
+    exact->run(third);
     CHECK(third.scalar("failed") == 0.0);
 }
 
 TEST_CASE("area criterion on one body only", "[criterion.area_above_temperature]") {
     Scene scene = pin_on_disk();
     auto criterion = configured(scene, {{"body", std::string("pin")}});
-    CHECK(criterion.io().reads == std::vector<std::string>{"temperature.pin", "contact_mask"});
+    CHECK(criterion->io().reads == std::vector<std::string>{"temperature.pin", "contact_mask"});
     TestContext context(scene);
     fill(context);
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("area_fraction_above") == Approx(2.0 / 20.0).epsilon(1e-15));  // pin: 430, 425
     CHECK(context.scalar("max_temperature") == 430.0);
 }
@@ -98,29 +96,29 @@ TEST_CASE("area criterion latch holds a failure until a new run", "[criterion.ar
     TestContext context(scene);
     fill(context);
     context.increment_value = 3;
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("failed") == 1.0);
     context.fields["temperature.pin"].setConstant(300.0);
     context.fields["temperature.disk"].setConstant(300.0);
     context.increment_value = 4;
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("failed") == 1.0);
     CHECK(context.scalar("margin") == Approx(0.1));
     CHECK(context.scalar("first_failed_increment") == 3.0);
     context.increment_value = 0;  // a new run
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("failed") == 0.0);
 
     auto unlatched = configured(scene, {{"latch", false}});
     TestContext other(scene);
     fill(other);
     other.increment_value = 1;
-    unlatched.run(other);
+    unlatched->run(other);
     CHECK(other.scalar("failed") == 1.0);
     other.fields["temperature.pin"].setConstant(300.0);
     other.fields["temperature.disk"].setConstant(300.0);
     other.increment_value = 2;
-    unlatched.run(other);
+    unlatched->run(other);
     CHECK(other.scalar("failed") == 0.0);
 }
 
@@ -130,7 +128,7 @@ TEST_CASE("area criterion without contact reports zero and warns", "[criterion.a
     TestContext context(scene);
     fill(context);
     context.fields["contact_mask"].setZero();
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("area_fraction_above") == 0.0);
     CHECK(context.scalar("failed") == 0.0);
     CHECK(context.scalar("max_temperature") == 600.0);

@@ -1,6 +1,23 @@
-#include "friction_above.hpp"
+// criterion.friction_above: failed when the overall friction sum(mu p)/sum(p) exceeds a limit
+// (Paper D, 0.15).
+#include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace tribosim::criterion {
+namespace {
+
+class FrictionAbove : public Criterion {
+public:
+    static ParameterSchema schema();
+    void configure(const Params& params, const Scene& scene) override;
+    NodeIo io() const override;
+    void run(NodeContext& context) override;
+
+private:
+    double friction_limit_ = 0.15;
+    bool latch_ = true;
+    numerics::FailureLatch failure_latch_;
+};
 
 ParameterSchema FrictionAbove::schema() {
     return ParameterSchema()
@@ -15,11 +32,7 @@ void FrictionAbove::configure(const Params& params, const Scene&) {
     failure_latch_ = {};
 }
 
-NodeIo FrictionAbove::io() const {
-    NodeIo io;
-    io.reads = {"friction_coefficient", "pressure"};
-    return io;
-}
+NodeIo FrictionAbove::io() const { return {.reads = {"friction_coefficient", "pressure"}}; }
 
 void FrictionAbove::run(NodeContext& context) {
     const Field& friction = context.field("friction_coefficient");
@@ -36,6 +49,7 @@ void FrictionAbove::run(NodeContext& context) {
     context.set_scalar("first_failed_increment", failure_latch_.first_failed_increment());
 }
 
+}  // namespace
 }  // namespace tribosim::criterion
 
 TRIBOSIM_PLUGIN(tribosim::criterion::FrictionAbove, "friction_above", "1.0.0",

@@ -2,18 +2,16 @@
 // sum(mu p)/sum(p), on a constructed field; failed and the sign of the margin follow the limit.
 #include <catch2/catch.hpp>
 
-#include "../src/friction_above.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
-using tribosim::criterion::FrictionAbove;
 
 namespace {
 
-FrictionAbove configured(const Scene& scene, std::map<std::string, ParamValue> values) {
-    FrictionAbove criterion;
-    criterion.configure(make_params(FrictionAbove::schema(), values), scene);
+std::unique_ptr<Criterion> configured(const Scene& scene, std::map<std::string, ParamValue> values) {
+    auto criterion = testing::linked_plugin<Criterion>();
+    criterion->configure(make_params(testing::linked_schema(), values), scene);
     return criterion;
 }
 
@@ -32,10 +30,10 @@ void fill(TestContext& context) {
 TEST_CASE("friction criterion uses the load-weighted friction", "[criterion.friction_above]") {
     Scene scene = make_scene(2, 2, 2e-6, Boundary::line_contact, steel(), steel());
     auto criterion = configured(scene, {});
-    CHECK(criterion.io().reads == std::vector<std::string>{"friction_coefficient", "pressure"});
+    CHECK(criterion->io().reads == std::vector<std::string>{"friction_coefficient", "pressure"});
     TestContext context(scene);
     fill(context);
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("overall_friction") == Approx(0.25).epsilon(1e-14));
     CHECK(context.scalar("failed") == 1.0);
     CHECK(context.scalar("margin") == Approx(-0.1).epsilon(1e-12));
@@ -43,7 +41,7 @@ TEST_CASE("friction criterion uses the load-weighted friction", "[criterion.fric
     auto lenient = configured(scene, {{"friction", 0.275}});
     TestContext second(scene);
     fill(second);
-    lenient.run(second);
+    lenient->run(second);
     CHECK(second.scalar("failed") == 0.0);
     CHECK(second.scalar("margin") == Approx(0.025).epsilon(1e-12));
 }
@@ -54,7 +52,7 @@ TEST_CASE("friction criterion without load warns and uses the field mean", "[cri
     TestContext context(scene);
     fill(context);
     context.fields["pressure"].setZero();
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("overall_friction") == Approx(0.175).epsilon(1e-14));
     CHECK(context.scalar("failed") == 0.0);
     CHECK(context.warnings.size() == 1);

@@ -1,6 +1,28 @@
-#include "max_temperature.hpp"
+// criterion.max_temperature: Blok's criterion, failed when the maximum contact temperature
+// exceeds the critical temperature.
+#include <string>
+#include <vector>
+
+#include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace tribosim::criterion {
+namespace {
+
+class MaxTemperature : public Criterion {
+public:
+    static ParameterSchema schema();
+    void configure(const Params& params, const Scene& scene) override;
+    NodeIo io() const override;
+    void run(NodeContext& context) override;
+
+private:
+    double critical_temperature_ = 0.0;  // K
+    bool latch_ = true;
+    std::vector<std::string> temperature_fields_;
+    Field temperature_;
+    numerics::FailureLatch failure_latch_;
+};
 
 ParameterSchema MaxTemperature::schema() {
     return ParameterSchema()
@@ -18,10 +40,9 @@ void MaxTemperature::configure(const Params& params, const Scene& scene) {
 }
 
 NodeIo MaxTemperature::io() const {
-    NodeIo io;
-    io.reads = temperature_fields_;
-    io.reads.push_back("contact_mask");
-    return io;
+    std::vector<std::string> reads = temperature_fields_;
+    reads.push_back("contact_mask");
+    return {.reads = reads};
 }
 
 void MaxTemperature::run(NodeContext& context) {
@@ -41,6 +62,7 @@ void MaxTemperature::run(NodeContext& context) {
     context.set_scalar("first_failed_increment", failure_latch_.first_failed_increment());
 }
 
+}  // namespace
 }  // namespace tribosim::criterion
 
 TRIBOSIM_PLUGIN(tribosim::criterion::MaxTemperature, "max_temperature", "1.0.0",

@@ -3,12 +3,10 @@
 // the cold body (with `body` set) do not count.
 #include <catch2/catch.hpp>
 
-#include "../src/max_temperature.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
-using tribosim::criterion::MaxTemperature;
 
 namespace {
 
@@ -21,10 +19,10 @@ Scene pin_on_disk() {
     return scene;
 }
 
-MaxTemperature configured(const Scene& scene, std::map<std::string, ParamValue> values) {
+std::unique_ptr<Criterion> configured(const Scene& scene, std::map<std::string, ParamValue> values) {
     values.emplace("critical_temperature", kCritical);
-    MaxTemperature criterion;
-    criterion.configure(make_params(MaxTemperature::schema(), values), scene);
+    auto criterion = testing::linked_plugin<Criterion>();
+    criterion->configure(make_params(testing::linked_schema(), values), scene);
     return criterion;
 }
 
@@ -45,17 +43,17 @@ void fill(TestContext& context, double hottest_contact) {
 TEST_CASE("Blok criterion fails above, not at, the critical temperature", "[criterion.max_temperature]") {
     Scene scene = pin_on_disk();
     auto criterion = configured(scene, {{"latch", false}});
-    CHECK(criterion.io().reads == std::vector<std::string>{"temperature.pin", "temperature.disk", "contact_mask"});
+    CHECK(criterion->io().reads == std::vector<std::string>{"temperature.pin", "temperature.disk", "contact_mask"});
     TestContext context(scene);
     fill(context, kCritical + 1.0);
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("failed") == 1.0);
     CHECK(context.scalar("max_temperature") == kCritical + 1.0);
     CHECK(context.scalar("margin") == Approx(-1.0).epsilon(1e-12));
 
     fill(context, kCritical);
     context.increment_value = 1;
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("failed") == 0.0);
     CHECK(context.scalar("margin") == 0.0);
 }
@@ -65,7 +63,7 @@ TEST_CASE("Blok criterion on one body ignores the other", "[criterion.max_temper
     auto criterion = configured(scene, {{"body", std::string("pin")}});
     TestContext context(scene);
     fill(context, 500.0);  // the hot cell is on the disk
-    criterion.run(context);
+    criterion->run(context);
     CHECK(context.scalar("failed") == 0.0);
     CHECK(context.scalar("max_temperature") == 380.0);
     CHECK(context.scalar("margin") == Approx(kCritical - 380.0).epsilon(1e-14));

@@ -1,8 +1,28 @@
-#include "thermal_switch.hpp"
+// friction.thermal_switch: mu_low below, mu_high above the critical contact temperature
+// (Paper D).
+#include <string>
+#include <vector>
 
 #include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace tribosim::friction {
+namespace {
+
+class ThermalSwitchFriction : public FrictionLaw {
+public:
+    static ParameterSchema schema();
+    void configure(const Params& params, const Scene& scene) override;
+    NodeIo io() const override;
+    void run(NodeContext& context) override;
+
+private:
+    double critical_temperature_ = 0.0;  // K
+    double low_friction_ = 0.1;
+    double high_friction_ = 0.4;
+    std::vector<std::string> temperature_fields_;
+    Field temperature_;  // contact temperature of this pass, kept to avoid reallocation
+};
 
 ParameterSchema ThermalSwitchFriction::schema() {
     return ParameterSchema()
@@ -23,12 +43,10 @@ void ThermalSwitchFriction::configure(const Params& params, const Scene& scene) 
 }
 
 NodeIo ThermalSwitchFriction::io() const {
-    NodeIo io;
-    io.optional_reads = temperature_fields_;
-    io.optional_reads.push_back("contact_mask");
-    io.optional_reads.push_back("pressure");
-    io.writes = {"friction_coefficient"};
-    return io;
+    std::vector<std::string> optional_reads = temperature_fields_;
+    optional_reads.push_back("contact_mask");
+    optional_reads.push_back("pressure");
+    return {.optional_reads = optional_reads, .writes = {"friction_coefficient"}};
 }
 
 void ThermalSwitchFriction::run(NodeContext& context) {
@@ -59,6 +77,7 @@ void ThermalSwitchFriction::run(NodeContext& context) {
                        contact_cells > 0 ? static_cast<double>(switched_cells) / contact_cells : 0.0);
 }
 
+}  // namespace
 }  // namespace tribosim::friction
 
 TRIBOSIM_PLUGIN(tribosim::friction::ThermalSwitchFriction, "thermal_switch", "1.0.0",

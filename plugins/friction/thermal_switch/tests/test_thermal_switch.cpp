@@ -3,12 +3,10 @@
 // fraction over contact cells, counted exactly on constructed fields.
 #include <catch2/catch.hpp>
 
-#include "../src/thermal_switch.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
-using tribosim::friction::ThermalSwitchFriction;
 
 namespace {
 
@@ -21,10 +19,10 @@ Scene pin_disk_scene(int nx, int ny) {
     return scene;
 }
 
-ThermalSwitchFriction configured(const Scene& scene, std::map<std::string, ParamValue> values) {
+std::unique_ptr<FrictionLaw> configured(const Scene& scene, std::map<std::string, ParamValue> values) {
     values.emplace("critical_temperature", kCritical);
-    ThermalSwitchFriction law;
-    law.configure(make_params(ThermalSwitchFriction::schema(), values), scene);
+    auto law = testing::linked_plugin<FrictionLaw>();
+    law->configure(make_params(testing::linked_schema(), values), scene);
     return law;
 }
 
@@ -33,13 +31,13 @@ ThermalSwitchFriction configured(const Scene& scene, std::map<std::string, Param
 TEST_CASE("thermal switch gives mu_low before any temperature exists", "[friction.thermal_switch]") {
     Scene scene = pin_disk_scene(4, 3);
     auto law = configured(scene, {});
-    NodeIo io = law.io();
+    NodeIo io = law->io();
     CHECK(io.reads.empty());  // optional: the first pass of a coupled group has no temperature
     CHECK(std::count(io.optional_reads.begin(), io.optional_reads.end(), "temperature.pin") == 1);
     CHECK(std::count(io.optional_reads.begin(), io.optional_reads.end(), "temperature.disk") == 1);
     CHECK(io.writes == std::vector<std::string>{"friction_coefficient"});
     TestContext context(scene);
-    law.run(context);
+    law->run(context);
     CHECK(context.field("friction_coefficient").minCoeff() == 0.1);
     CHECK(context.field("friction_coefficient").maxCoeff() == 0.1);
     CHECK(context.scalar("switched_fraction") == 0.0);
@@ -54,7 +52,7 @@ TEST_CASE("thermal switch thresholds: below and at T_crit low, above high", "[fr
     temperature << kCritical - 1e-9, kCritical, kCritical + 1e-9;
     context.fields["temperature.disk"] = temperature;
     context.fields["temperature.pin"] = Field::Constant(3, 1, 1000.0);  // ignored: body = disk
-    law.run(context);
+    law->run(context);
     const Field& mu = context.field("friction_coefficient");
     CHECK(mu(0, 0) == 0.1);
     CHECK(mu(1, 0) == 0.1);
@@ -71,14 +69,14 @@ TEST_CASE("thermal switch with both bodies takes the hotter surface", "[friction
     disk << 300.0, 450.0;
     context.fields["temperature.pin"] = pin;
     context.fields["temperature.disk"] = disk;
-    law.run(context);
+    law->run(context);
     CHECK(context.field("friction_coefficient")(0, 0) == 0.35);
     CHECK(context.field("friction_coefficient")(1, 0) == 0.35);
 
     // Only one of the two fields present: that one decides.
     TestContext partial(scene);
     partial.fields["temperature.pin"] = pin;
-    law.run(partial);
+    law->run(partial);
     CHECK(partial.field("friction_coefficient")(0, 0) == 0.35);
     CHECK(partial.field("friction_coefficient")(1, 0) == 0.12);
 }
@@ -104,7 +102,7 @@ TEST_CASE("thermal switch mean friction is load weighted, fractions count contac
     context.fields["temperature.disk"] = temperature;
     context.fields["contact_mask"] = mask;
     context.fields["pressure"] = pressure;
-    law.run(context);
+    law->run(context);
     CHECK(context.field("friction_coefficient")(3, 3) == 0.4);
     CHECK(context.scalar("switched_fraction") == Approx(3.0 / 10.0).epsilon(1e-15));
     // sum(p) = 5 x 1 + 5 x 2 = 15 GPa, of which 1 + 2 + 2 = 5 GPa hot:
@@ -114,12 +112,12 @@ TEST_CASE("thermal switch mean friction is load weighted, fractions count contac
 
 TEST_CASE("thermal switch rejects inconsistent parameters", "[friction.thermal_switch]") {
     Scene scene = pin_disk_scene(2, 2);
-    ThermalSwitchFriction law;
-    CHECK_THROWS_AS(law.configure(make_params(ThermalSwitchFriction::schema(),
+    auto law = testing::linked_plugin<FrictionLaw>();
+    CHECK_THROWS_AS(law->configure(make_params(testing::linked_schema(),
                                               {{"critical_temperature", kCritical}, {"mu_high", 0.05}}),
                                   scene),
                     ParameterError);
-    CHECK_THROWS_AS(law.configure(make_params(ThermalSwitchFriction::schema(),
+    CHECK_THROWS_AS(law->configure(make_params(testing::linked_schema(),
                                               {{"critical_temperature", kCritical}, {"body", std::string("ball")}}),
                                   scene),
                     ParameterError);

@@ -4,12 +4,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
-#include "../src/tabulated.hpp"
 
 using namespace tribosim;
-using tribosim::hardness_profiles::TabulatedHardness;
 
 namespace {
 std::string write_file(const std::string& name, const std::string& text) {
@@ -17,10 +15,10 @@ std::string write_file(const std::string& name, const std::string& text) {
     std::ofstream(path) << text;
     return path.string();
 }
-TabulatedHardness load(const std::string& path) {
+std::unique_ptr<HardnessProfile> load(const std::string& path) {
     const Scene scene = testing::make_scene(4, 4, 1e-6, Boundary::non_periodic, testing::steel(), testing::steel());
-    TabulatedHardness profile;
-    profile.configure(testing::make_params(TabulatedHardness::schema(), {{"file", path}}), scene);
+    auto profile = testing::linked_plugin<HardnessProfile>();
+    profile->configure(testing::make_params(testing::linked_schema(), {{"file", path}}), scene);
     return profile;
 }
 std::string error_of(const std::string& path) {
@@ -36,11 +34,11 @@ std::string error_of(const std::string& path) {
 TEST_CASE("tabulated hardness interpolates linearly and holds the end values") {
     const auto path = write_file("good.txt", "# depth hardness\n\n0 7.0e9\n2e-7, 6.0e9\n1e-6\t6.8e9\n");
     const auto profile = load(path);
-    CHECK(profile.hardness(0.0) == Approx(7.0e9));
-    CHECK(profile.hardness(1e-7) == Approx(6.5e9));
-    CHECK(profile.hardness(6e-7) == Approx(6.4e9));
-    CHECK(profile.hardness(5e-6) == Approx(6.8e9));
-    CHECK(profile.yield_stress(1e-7) == Approx(6.5e9 / 3.0));
+    CHECK(profile->hardness(0.0) == Approx(7.0e9));
+    CHECK(profile->hardness(1e-7) == Approx(6.5e9));
+    CHECK(profile->hardness(6e-7) == Approx(6.4e9));
+    CHECK(profile->hardness(5e-6) == Approx(6.8e9));
+    CHECK(profile->yield_stress(1e-7) == Approx(6.5e9 / 3.0));
 }
 
 TEST_CASE("tabulated hardness: a bad file names file and line") {

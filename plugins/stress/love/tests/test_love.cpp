@@ -4,11 +4,9 @@
 
 #include <cmath>
 
-#include "../src/love.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
-using tribosim::stress_love::LoveStress;
 using tribosim::testing::TestContext;
 
 namespace {
@@ -31,8 +29,8 @@ Scene hertz_scene(int n, Boundary boundary = Boundary::non_periodic, int ny = 0)
     return scene;
 }
 
-void run_node(LoveStress& node, TestContext& context, const std::map<std::string, ParamValue>& values) {
-    node.configure(testing::make_params(LoveStress::schema(), values), context.scene());
+void run_node(StressModel& node, TestContext& context, const std::map<std::string, ParamValue>& values) {
+    node.configure(testing::make_params(testing::linked_schema(), values), context.scene());
     node.run(context);
 }
 
@@ -41,8 +39,8 @@ void run_node(LoveStress& node, TestContext& context, const std::map<std::string
 TEST_CASE("stress.love: Hertz point contact maximum shear and von Mises", "[stress.love]") {
     TestContext context(hertz_scene(64));
     context.fields["pressure"] = hertz_pressure(context.scene().grid, kP0);
-    LoveStress node;
-    run_node(node, context, {{"max_depth", 1.0 * kA}, {"layers", 40LL}});
+    auto node = testing::linked_plugin<StressModel>();
+    run_node(*node, context, {{"max_depth", 1.0 * kA}, {"layers", 40LL}});
     // Johnson (1985) eq. 3.45: tau1 max 0.31 p0 at 0.48 a; von Mises max 0.62 p0 there
     CHECK(context.scalar("max_shear") / kP0 == Approx(0.31).margin(0.003));
     CHECK(context.scalar("depth_max_shear") / kA == Approx(0.48).margin(0.03));
@@ -71,10 +69,10 @@ TEST_CASE("stress.love: Hertz point contact maximum shear and von Mises", "[stre
 TEST_CASE("stress.love: Hertz line contact on a short strip (McEwen: 0.30 p0 at 0.78 b)", "[stress.love]") {
     TestContext context(hertz_scene(128, Boundary::line_contact, 8));
     context.fields["pressure"] = hertz_pressure(context.scene().grid, kP0, true);
-    LoveStress node;
+    auto node = testing::linked_plugin<StressModel>();
     std::vector<double> depths;
     for (int k = 1; k <= 30; ++k) depths.push_back(0.05 * k * kA);
-    run_node(node, context, {{"depths", depths}});
+    run_node(*node, context, {{"depths", depths}});
     CHECK(context.scalar("max_shear") / kP0 == Approx(0.300).margin(0.003));
     CHECK(context.scalar("depth_max_shear") / kA == Approx(0.78).margin(0.03));
     // uniform along the cylinder axis
@@ -90,8 +88,8 @@ TEST_CASE("stress.love: volume above yield is zero below yield and grows with th
     for (double p0 : {1.0e9, 1.3e9, 1.6e9, 2.0e9}) {
         TestContext context(scene);
         context.fields["pressure"] = hertz_pressure(scene.grid, p0);
-        LoveStress node;
-        run_node(node, context, {{"max_depth", 1.2 * kA}, {"layers", 24LL}});
+        auto node = testing::linked_plugin<StressModel>();
+        run_node(*node, context, {{"max_depth", 1.2 * kA}, {"layers", 24LL}});
         const double volume = context.scalar("volume_above_yield");
         const double max_vm = context.scalar("max_von_mises");
         CHECK(context.scalar("yield_stress") == 0.75e9);
@@ -112,8 +110,8 @@ TEST_CASE("stress.love: volume above yield is zero below yield and grows with th
     // an explicit yield stress overrides the material's
     TestContext context(scene);
     context.fields["pressure"] = hertz_pressure(scene.grid, 1.0e9);
-    LoveStress node;
-    run_node(node, context, {{"max_depth", 1.2 * kA}, {"layers", 24LL}, {"yield_stress", 0.5e9}});
+    auto node = testing::linked_plugin<StressModel>();
+    run_node(*node, context, {{"max_depth", 1.2 * kA}, {"layers", 24LL}, {"yield_stress", 0.5e9}});
     CHECK(context.scalar("volume_above_yield") > 0.0);
 }
 
@@ -124,8 +122,8 @@ TEST_CASE("stress.love: the first body carries the opposite shear traction", "[s
     for (int b = 0; b < 2; ++b) {
         contexts[b].fields["pressure"] = p;
         contexts[b].fields["shear_traction"] = 0.3 * p;
-        LoveStress node;
-        run_node(node, contexts[b], {{"body", scene.bodies[b].name}, {"depths", std::vector<double>{0.0, 0.3 * kA}}});
+        auto node = testing::linked_plugin<StressModel>();
+        run_node(*node, contexts[b], {{"body", scene.bodies[b].name}, {"depths", std::vector<double>{0.0, 0.3 * kA}}});
     }
     const Field& xz_upper = contexts[0].volume("stress.xz").layers[0];
     const Field& xz_lower = contexts[1].volume("stress.xz").layers[0];
@@ -140,17 +138,17 @@ TEST_CASE("stress.love: the first body carries the opposite shear traction", "[s
 
 TEST_CASE("stress.love: parameter errors", "[stress.love]") {
     Scene scene = hertz_scene(16);
-    LoveStress node;
-    CHECK_THROWS_AS(node.configure(testing::make_params(LoveStress::schema(), {}), scene), ParameterError);
-    CHECK_THROWS_AS(node.configure(testing::make_params(LoveStress::schema(),
+    auto node = testing::linked_plugin<StressModel>();
+    CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(), {}), scene), ParameterError);
+    CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(),
                                                         {{"depths", std::vector<double>{2e-6, 1e-6}}}),
                                    scene),
                     ParameterError);
-    CHECK_THROWS_AS(node.configure(testing::make_params(LoveStress::schema(),
+    CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(),
                                                         {{"max_depth", 1e-4}, {"body", std::string("ball")}}),
                                    scene),
                     ParameterError);
     Scene periodic = testing::make_scene(16, 16, 1e-6, Boundary::periodic, testing::steel(), testing::steel());
-    CHECK_THROWS_AS(node.configure(testing::make_params(LoveStress::schema(), {{"max_depth", 1e-5}}), periodic),
+    CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(), {{"max_depth", 1e-5}}), periodic),
                     ParameterError);
 }

@@ -2,7 +2,7 @@
 // height.<body> and adds to (does not replace) what other nodes put there (README, Equations).
 #include <catch2/catch.hpp>
 
-#include "linked_plugin.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;

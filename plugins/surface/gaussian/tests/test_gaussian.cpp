@@ -11,7 +11,7 @@
 #include <random>
 #include <thread>
 
-#include "linked_plugin.hpp"
+#include "tribosim/testing.hpp"
 #include "tribosim/numerics/random_surface.hpp"
 #include "tribosim/numerics/surface_statistics.hpp"
 

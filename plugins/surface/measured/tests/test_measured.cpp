@@ -12,7 +12,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "linked_plugin.hpp"
+#include "tribosim/testing.hpp"
 #include "tribosim/numerics/npy.hpp"
 #include "tribosim/numerics/random_surface.hpp"
 #include "tribosim/numerics/surface_processing.hpp"

@@ -102,18 +102,12 @@ public:
     }
 
     NodeIo io() const override {
-        NodeIo io;
-        if (from_friction_) {
-            io.reads = {"pressure"};
-            io.optional_reads = {"friction_coefficient"};
-            io.writes = {"heat_flux"};
-        } else {
-            io.reads = {"heat_flux"};
-        }
-        io.writes.push_back("temperature." + names_[0]);
-        io.writes.push_back("temperature." + names_[1]);
-        io.writes.push_back("partition_factor");
-        return io;
+        const std::vector<std::string> temperatures{"temperature." + names_[0], "temperature." + names_[1],
+                                                    "partition_factor"};
+        if (!from_friction_) return {.reads = {"heat_flux"}, .writes = temperatures};
+        std::vector<std::string> writes{"heat_flux"};
+        writes.insert(writes.end(), temperatures.begin(), temperatures.end());
+        return {.reads = {"pressure"}, .optional_reads = {"friction_coefficient"}, .writes = writes};
     }
 
     void run(NodeContext& context) override {

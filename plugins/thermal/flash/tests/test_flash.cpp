@@ -10,15 +10,9 @@
 #include <functional>
 #include <numbers>
 
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 #include "tribosim/numerics/flash_temperature.hpp"
 #include "reference_quadrature.hpp"
-
-// The plugin linked into this executable, reached through its exported entry point as the
-// kernel's loader reaches it.
-namespace _autoaliases {
-extern "C" const void* tribosim_plugin_info;
-}
 
 using namespace tribosim;
 using namespace tribosim::testing;
@@ -27,17 +21,9 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-const PluginInfo& flash_info() {
-    using Entry = const PluginInfo* (*)();
-    return *reinterpret_cast<Entry>(reinterpret_cast<std::intptr_t>(_autoaliases::tribosim_plugin_info))();
-}
+std::unique_ptr<ProcessNode> make_flash() { return linked_plugin<ThermalModel>(); }
 
-std::unique_ptr<ProcessNode> make_flash() {
-    auto plugin = flash_info().create();
-    return std::unique_ptr<ProcessNode>(dynamic_cast<ProcessNode*>(plugin.release()));
-}
-
-const ParameterSchema& flash_schema() { return flash_info().schema(); }
+const ParameterSchema& flash_schema() { return linked_schema(); }
 
 Material zirconia() {
     Material m;

@@ -54,7 +54,7 @@ public:
         peak_ = flux_.maxCoeff();
     }
 
-    NodeIo io() const override { return NodeIo{{}, {}, {}, {"heat_flux"}, {}}; }
+    NodeIo io() const override { return {.writes = {"heat_flux"}}; }
 
     void run(NodeContext& context) override {
         context.output("heat_flux") = flux_;

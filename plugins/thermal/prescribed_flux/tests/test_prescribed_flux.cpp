@@ -6,27 +6,15 @@
 #include <cstdint>
 #include <numbers>
 
-#include "test_context.hpp"
-
-namespace _autoaliases {
-extern "C" const void* tribosim_plugin_info;
-}
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
 
 namespace {
 
-const PluginInfo& info() {
-    using Entry = const PluginInfo* (*)();
-    return *reinterpret_cast<Entry>(reinterpret_cast<std::intptr_t>(_autoaliases::tribosim_plugin_info))();
-}
-
 Field run(const Scene& scene, const std::map<std::string, ParamValue>& values, TestContext& context) {
-    auto plugin = info().create();
-    auto* node = dynamic_cast<ProcessNode*>(plugin.get());
-    REQUIRE(node != nullptr);
-    node->configure(make_params(info().schema(), values), scene);
+    auto node = configured_plugin<ThermalModel>(values, scene);
     REQUIRE(node->io().writes == std::vector<std::string>{"heat_flux"});
     node->run(context);
     return context.field("heat_flux");
@@ -74,8 +62,8 @@ TEST_CASE("prescribed flux: total heat and peak of each shape", "[prescribed_flu
         CHECK(q.abs().maxCoeff() == 0.0);
     }
     SECTION("half_width_y only for rectangles") {
-        auto plugin = info().create();
-        CHECK_THROWS_AS(plugin->configure(make_params(info().schema(), {{"shape", std::string("circle")},
+        auto plugin = linked_plugin<ThermalModel>();
+        CHECK_THROWS_AS(plugin->configure(make_params(linked_schema(), {{"shape", std::string("circle")},
                                                                          {"half_width", a},
                                                                          {"half_width_y", a}}),
                                           scene),
