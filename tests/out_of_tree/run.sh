@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Requirement: `cmake --install` gives a relocatable tribosim that finds its own plugins with no
 # variable set, and an out-of-tree plugin builds against it with find_package(tribosim) and is
-# loaded through TRIBOSIM_PLUGIN_PATH. (docs/plugins.md)
+# loaded through TRIBOSIM_PLUGIN_PATH; its unit test builds with <tribosim/testing.hpp> and the
+# shipped test main and passes; `tribosim new-plugin` scaffolds a plugin that builds against the
+# install, loads, and whose test fails as scaffolded, to be filled in. (docs/plugins.md)
 set -euo pipefail
 build_dir=$1
 source_dir=$2
@@ -16,6 +18,8 @@ env -u TRIBOSIM_PLUGIN_PATH "$prefix/bin/tribosim" plugins | grep -q "contact.po
 cmake -S "$source_dir/tests/out_of_tree/plugin" -B "$work/plugin_build" -G Ninja \
       -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
 cmake --build "$work/plugin_build" > "$work/build.log"
+ctest --test-dir "$work/plugin_build" --output-on-failure > "$work/unit_test.log" \
+    || { cat "$work/unit_test.log"; echo "the out-of-tree plugin's unit test failed"; exit 1; }
 export TRIBOSIM_PLUGIN_PATH=$work/plugin_build
 "$prefix/bin/tribosim" plugins | grep -q "criterion.max_pressure"
 "$prefix/bin/tribosim" run "$source_dir/tests/out_of_tree/max_pressure.json" --quiet --out "$work/run"
@@ -23,4 +27,18 @@ grep -q '"limit.failed": 0' "$work/run/summary.json" || { echo "expected the 2 G
 "$prefix/bin/tribosim" run "$source_dir/tests/out_of_tree/max_pressure.json" --quiet --out "$work/run_high" \
     --set parameters.load=500
 grep -q '"limit.failed": 1' "$work/run_high/summary.json" || { echo "expected the limit to fail at 500 N"; exit 1; }
-echo "out-of-tree plugin: built, loaded and run"
+
+# the scaffold: builds and loads as generated; its test fails on the FAIL left to be replaced
+"$prefix/bin/tribosim" new-plugin wear scaffolded_law --dir "$work/scaffold" > /dev/null
+cmake -S "$work/scaffold" -B "$work/scaffold_build" -G Ninja \
+      -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/scaffold_configure.log"
+cmake --build "$work/scaffold_build" > "$work/scaffold_build.log"
+TRIBOSIM_PLUGIN_PATH=$work/scaffold_build "$prefix/bin/tribosim" plugins | grep -q "wear.scaffolded_law" \
+    || { echo "the scaffolded plugin is not listed"; exit 1; }
+if "$work/scaffold_build/wear_scaffolded_law_tests" > "$work/scaffold_test.log" 2>&1; then
+    echo "the scaffolded test passed; it must fail until it is written"; exit 1
+fi
+grep -q "write the validation test of wear.scaffolded_law" "$work/scaffold_test.log" \
+    && grep -q "1 passed | 1 failed" "$work/scaffold_test.log" \
+    || { cat "$work/scaffold_test.log"; echo "the scaffolded test did not fail as scaffolded"; exit 1; }
+echo "out-of-tree plugin: built, unit-tested, loaded and run; scaffold built, its test failing as scaffolded"

@@ -13,7 +13,7 @@ public:
     void configure(const tribosim::Params& params, const tribosim::Scene&) override {
         limit_ = params.number("limit");
     }
-    tribosim::NodeIo io() const override { return {{"pressure"}, {}, {}, {}, {}}; }
+    tribosim::NodeIo io() const override { return {.reads = {"pressure"}}; }
     void run(tribosim::NodeContext& context) override {
         const double max_pressure = context.field("pressure").maxCoeff();
         context.set_scalar("failed", max_pressure > limit_ ? 1.0 : 0.0);
