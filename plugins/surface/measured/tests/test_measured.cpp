@@ -397,7 +397,7 @@ TEST_CASE("cropping, placement offset and periodic tiling") {
 
 TEST_CASE("example data file of workflows/examples/measured_surface.json") {
     // the workflow: 32 x 32 pixels of 1 um in um, plane levelling, onto 16 x 16 cells of 2 um
-    const fs::path data = fs::path(__FILE__).parent_path() / "../../../../workflows/examples/data/ground_disk_1um.csv";
+    const fs::path data = fs::path(TRIBOSIM_SOURCE_DIR) / "workflows/examples/data/ground_disk_1um.csv";
     REQUIRE(fs::exists(data));
     const Scene scene = make_scene(16, 16, 2e-6, Boundary::non_periodic, steel(), steel());
     TestContext context(scene);
