@@ -37,3 +37,4 @@ target_compile_options(tribosim_numerics PRIVATE -Wall -Wextra)
 install(TARGETS tribosim_sdk tribosim_numerics EXPORT tribosimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/tribosim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+add_subdirectory(testing)
