@@ -6,8 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "linked_plugin.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using tribosim::testing::configured_plugin;

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "linked_plugin.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "linked_plugin.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 

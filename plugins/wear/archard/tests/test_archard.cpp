@@ -4,8 +4,7 @@
 // starts unworn; a local coefficient node with a constant k equals the constant coefficient.
 #include <catch2/catch.hpp>
 
-#include "linked_plugin.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;

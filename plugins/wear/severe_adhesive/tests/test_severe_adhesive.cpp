@@ -3,8 +3,7 @@
 // zone is not removed; intact spots are not worn; the removed volume is counted exactly.
 #include <catch2/catch.hpp>
 
-#include "linked_plugin.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;

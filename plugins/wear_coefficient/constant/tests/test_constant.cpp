@@ -2,8 +2,7 @@
 // and a negative k is refused by the schema.
 #include <catch2/catch.hpp>
 
-#include "linked_plugin.hpp"
-#include "test_context.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
