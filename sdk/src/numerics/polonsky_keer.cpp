@@ -209,6 +209,15 @@ void PolonskyKeerSolver::full_displacement(const Field& pressure) {
     displacement_ = result;
 }
 
+std::optional<std::string> load_problem(const ContactSettings& settings, const Grid& grid) {
+    if (!(settings.load >= 0.0) || !std::isfinite(settings.load)) return "the normal load must be finite and >= 0 N";
+    const double capacity = settings.hardness * grid.area();
+    if (settings.load > capacity)
+        return "load " + std::to_string(settings.load) + " N exceeds hardness x domain area = " +
+               std::to_string(capacity) + " N; the hardness-capped contact cannot carry it";
+    return std::nullopt;
+}
+
 ContactResult PolonskyKeerSolver::solve(const Field& separation, const ContactSettings& settings, Field& pressure) {
     const Grid& grid = grid_;
     if (separation.rows() != grid.nx || separation.cols() != grid.ny)
@@ -217,13 +226,7 @@ ContactResult PolonskyKeerSolver::solve(const Field& separation, const ContactSe
     if (!(settings.hardness > 0.0)) throw std::invalid_argument("PolonskyKeerSolver: hardness must be positive");
     if (!(settings.tolerance > 0.0)) throw std::invalid_argument("PolonskyKeerSolver: tolerance must be positive");
     if (settings.control == ContactControl::load) {
-        if (!(settings.load >= 0.0) || !std::isfinite(settings.load))
-            throw std::invalid_argument("PolonskyKeerSolver: load must be finite and >= 0");
-        const double capacity = settings.hardness * grid.area();
-        if (settings.load > capacity)
-            throw std::invalid_argument("PolonskyKeerSolver: load " + std::to_string(settings.load) +
-                                        " N exceeds hardness x domain area = " + std::to_string(capacity) +
-                                        " N; the hardness-capped contact cannot carry it");
+        if (auto problem = load_problem(settings, grid)) throw std::invalid_argument("PolonskyKeerSolver: " + *problem);
     } else if (!std::isfinite(settings.approach)) {
         throw std::invalid_argument("PolonskyKeerSolver: approach must be finite");
     }

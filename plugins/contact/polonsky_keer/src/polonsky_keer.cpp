@@ -135,12 +135,8 @@ public:
         const double mesh_fraction = contact_length_ > 0.0 ? grid.length_y() / contact_length_ : 1.0;
         settings.load = context.load() * mesh_fraction;  // Paper C eq. 31
         if (settings.control == numerics::ContactControl::load) {
-            if (!(context.load() >= 0.0)) throw InputError("loop.load", "the normal load must be >= 0 N");
-            if (hardness_cap_ && settings.load > settings.hardness * grid.area())
-                throw InputError("loop.load", "load on the mesh " + std::to_string(settings.load) +
-                                                  " N exceeds hardness x domain area = " +
-                                                  std::to_string(settings.hardness * grid.area()) +
-                                                  " N: the hardness-capped surface cannot carry it");
+            // the solver's own check, reported as input (the load on the mesh, Paper C eq. 31)
+            if (auto problem = numerics::load_problem(settings, grid)) throw InputError("loop.load", *problem);
         }
         const bool have_friction_field = context.has_field("friction_coefficient");
         if (have_friction_field) settings.friction = &checked(context, "friction_coefficient");

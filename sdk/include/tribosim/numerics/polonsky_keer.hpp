@@ -15,6 +15,8 @@
 // did not change (one convolution per iteration), otherwise recomputed from p (two).
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "tribosim/grid.hpp"
@@ -70,6 +72,11 @@ struct ContactResult {
     long contact_points = 0;     // cells with p > 0
     long capped_points = 0;      // cells with p = H
 };
+
+// The load a load-controlled solve cannot take: not finite, negative, or above hardness x domain
+// area (a capped surface cannot carry it). The one check of both the solver and its callers,
+// which report it as input; nullopt when the load is carried.
+std::optional<std::string> load_problem(const ContactSettings& settings, const Grid& grid);
 
 class PolonskyKeerSolver {
 public:
