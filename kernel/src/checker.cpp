@@ -26,7 +26,8 @@ std::string range_problem(double value, double minimum, double maximum, bool exc
 
 ObjectChecker::ObjectChecker(const json& value, std::string path, Diagnostics& diagnostics,
                              std::vector<std::string> allowed)
-    : path_(std::move(path)), diagnostics_(diagnostics) {
+    : path_(std::move(path)),
+      diagnostics_(diagnostics) {
     if (!value.is_object()) {
         diagnostics_.error(path_, "must be an object, not " + type_name(value));
         return;
@@ -47,8 +48,8 @@ const json* ObjectChecker::get(const std::string& key) const {
 std::optional<double> check_number(const json& value, const std::string& path, const std::string& unit,
                                    const Range& range, Diagnostics& diagnostics) {
     if (!value.is_number()) {
-        diagnostics.error(path, "must be a number" + (unit.empty() ? "" : " (" + unit + ")") + ", not " +
-                                    type_name(value));
+        diagnostics.error(path,
+                          "must be a number" + (unit.empty() ? "" : " (" + unit + ")") + ", not " + type_name(value));
         return std::nullopt;
     }
     double number = value.get<double>();
@@ -69,8 +70,8 @@ std::optional<long long> check_integer(const json& value, const std::string& pat
         return std::nullopt;
     }
     long long number = value.is_number_integer() ? value.get<long long>() : static_cast<long long>(value.get<double>());
-    if (auto problem = range_problem(static_cast<double>(number), range.minimum, range.maximum,
-                                     range.exclusive_minimum, "");
+    if (auto problem =
+            range_problem(static_cast<double>(number), range.minimum, range.maximum, range.exclusive_minimum, "");
         !problem.empty()) {
         diagnostics.error(path, problem);
         return std::nullopt;
@@ -119,8 +120,8 @@ std::optional<long long> ObjectChecker::integer(const std::string& key, bool req
                                                 long long maximum) {
     const json* value = present(key, required);
     if (!value) return std::nullopt;
-    return check_integer(*value, path(key),
-                                     {static_cast<double>(minimum), static_cast<double>(maximum), false}, diagnostics_);
+    return check_integer(*value, path(key), {static_cast<double>(minimum), static_cast<double>(maximum), false},
+                         diagnostics_);
 }
 
 std::optional<std::string> ObjectChecker::string(const std::string& key, bool required,

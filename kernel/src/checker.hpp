@@ -30,8 +30,7 @@ public:
                                  double minimum = -std::numeric_limits<double>::infinity(),
                                  double maximum = std::numeric_limits<double>::infinity(),
                                  bool exclusive_minimum = false);
-    std::optional<long long> integer(const std::string& key, bool required, long long minimum,
-                                     long long maximum);
+    std::optional<long long> integer(const std::string& key, bool required, long long minimum, long long maximum);
     std::optional<std::string> string(const std::string& key, bool required,
                                       const std::vector<std::string>& choices = {});
     std::optional<bool> boolean(const std::string& key, bool required);

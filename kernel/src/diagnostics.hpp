@@ -8,7 +8,7 @@
 namespace tribosim::kernel {
 
 struct Diagnostic {
-    std::string where;    // JSON path or file:line
+    std::string where;  // JSON path or file:line
     std::string message;
 };
 

@@ -1,11 +1,11 @@
 #include "figures.hpp"
 
+#include <zlib.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <zlib.h>
 
 namespace tribosim::kernel {
 
@@ -13,8 +13,7 @@ namespace {
 
 // Viridis control points (t = 0, 0.25, 0.5, 0.75, 1), linearly interpolated.
 std::array<unsigned char, 3> colour(double t) {
-    static const double stops[5][3] = {
-        {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+    static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
     t = std::clamp(t, 0.0, 1.0) * 4.0;
     int k = std::min(3, static_cast<int>(t));
     double f = t - k;
@@ -112,7 +111,8 @@ void write_transition_svg(const std::filesystem::path& file, const std::string& 
         << "<text x=\"" << width / 2 << "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" << title << "</text>\n";
     // severe region: right of the transition line
     std::vector<DiagramPoint> sorted = transition;
-    std::sort(sorted.begin(), sorted.end(), [](const DiagramPoint& a, const DiagramPoint& b) { return a.load < b.load; });
+    std::sort(sorted.begin(), sorted.end(),
+              [](const DiagramPoint& a, const DiagramPoint& b) { return a.load < b.load; });
     if (sorted.size() >= 2) {
         svg << "<polygon fill=\"#f4cccc\" points=\"";
         for (const auto& p : sorted) svg << sx(p.speed) << "," << sy(p.load) << " ";
@@ -123,24 +123,25 @@ void write_transition_svg(const std::filesystem::path& file, const std::string& 
         svg << "\"/>\n";
         svg << "<text x=\"" << sx(max_speed) - 10 << "\" y=\"" << sy(sorted.back().load) + 20
             << "\" text-anchor=\"end\" fill=\"#b00\">severe</text>\n";
-        svg << "<text x=\"" << left + 10 << "\" y=\"" << sy(sorted.front().load) - 10 << "\" fill=\"#060\">mild</text>\n";
+        svg << "<text x=\"" << left + 10 << "\" y=\"" << sy(sorted.front().load) - 10
+            << "\" fill=\"#060\">mild</text>\n";
     }
     for (const auto& p : sorted)
         svg << "<circle cx=\"" << sx(p.speed) << "\" cy=\"" << sy(p.load) << "\" r=\"4\" fill=\"#b00\"/>\n";
     static const char* colours[] = {"#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"};
     double legend_y = top + 10;
-    svg << "<line x1=\"" << width - right + 15 << "\" y1=\"" << legend_y << "\" x2=\"" << width - right + 35 << "\" y2=\""
-        << legend_y << "\" stroke=\"#b00\" stroke-width=\"2\"/><text x=\"" << width - right + 40 << "\" y=\""
-        << legend_y + 4 << "\">computed</text>\n";
+    svg << "<line x1=\"" << width - right + 15 << "\" y1=\"" << legend_y << "\" x2=\"" << width - right + 35
+        << "\" y2=\"" << legend_y << "\" stroke=\"#b00\" stroke-width=\"2\"/><text x=\"" << width - right + 40
+        << "\" y=\"" << legend_y + 4 << "\">computed</text>\n";
     for (std::size_t r = 0; r < references.size(); ++r) {
         const char* c = colours[r % 4];
         for (const auto& p : references[r].second)
             svg << "<rect x=\"" << sx(p.speed) - 4 << "\" y=\"" << sy(p.load) - 4
                 << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\"" << c << "\" stroke-width=\"2\"/>\n";
         legend_y += 20;
-        svg << "<rect x=\"" << width - right + 21 << "\" y=\"" << legend_y - 4 << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\""
-            << c << "\" stroke-width=\"2\"/><text x=\"" << width - right + 40 << "\" y=\"" << legend_y + 4 << "\">"
-            << references[r].first << "</text>\n";
+        svg << "<rect x=\"" << width - right + 21 << "\" y=\"" << legend_y - 4
+            << "\" width=\"8\" height=\"8\" fill=\"none\" stroke=\"" << c << "\" stroke-width=\"2\"/><text x=\""
+            << width - right + 40 << "\" y=\"" << legend_y + 4 << "\">" << references[r].first << "</text>\n";
     }
     // axes and ticks
     svg << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\"" << plot_h
@@ -154,8 +155,10 @@ void write_transition_svg(const std::filesystem::path& file, const std::string& 
             << "\" stroke=\"black\"/><text x=\"" << left - 8 << "\" y=\"" << sy(load) + 4 << "\" text-anchor=\"end\">"
             << format(load) << "</text>\n";
     }
-    svg << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 15 << "\" text-anchor=\"middle\">sliding speed (m/s)</text>\n"
-        << "<text transform=\"translate(22," << top + plot_h / 2 << ") rotate(-90)\" text-anchor=\"middle\">load (N)</text>\n"
+    svg << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 15
+        << "\" text-anchor=\"middle\">sliding speed (m/s)</text>\n"
+        << "<text transform=\"translate(22," << top + plot_h / 2
+        << ") rotate(-90)\" text-anchor=\"middle\">load (N)</text>\n"
         << "</svg>\n";
     std::ofstream(file) << svg.str();
 }

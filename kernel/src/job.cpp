@@ -1,5 +1,6 @@
 #include "job.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,7 +10,6 @@
 #include <optional>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -17,9 +17,9 @@
 
 #include "figures.hpp"
 #include "model.hpp"
-#include "tribosim/numerics/convolution.hpp"
 #include "output.hpp"
 #include "runner.hpp"
+#include "tribosim/numerics/convolution.hpp"
 
 namespace tribosim::kernel {
 
@@ -44,8 +44,8 @@ int exit_code_of(RunStatus status) {
     return kExitFailure;
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const fs::path& log_file,
-                                            const std::string& level, bool console) {
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const fs::path& log_file, const std::string& level,
+                                            bool console) {
     std::vector<spdlog::sink_ptr> sinks;
     if (console) {
         auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
@@ -178,8 +178,8 @@ struct PointResult {
 
 // Runs the workflow with extra overrides into `folder`; sweep and variants removed.
 PointResult run_point(const Workflow& base, const std::vector<Override>& overrides, const fs::path& folder,
-                      PluginRegistry& registry, const std::shared_ptr<spdlog::logger>& parent,
-                      const std::string& name, const std::string& stop_when_nonzero = "") {
+                      PluginRegistry& registry, const std::shared_ptr<spdlog::logger>& parent, const std::string& name,
+                      const std::string& stop_when_nonzero = "") {
     PointResult point;
     json raw = base.raw;
     raw.erase("sweep");
@@ -254,7 +254,8 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
     std::atomic<int> done{0};
     parallel_for(count, threads, [&](int index) {
         std::vector<Override> overrides;
-        for (std::size_t p = 0; p < paths.size(); ++p) overrides.push_back({paths[p], values[p][combinations[index][p]]});
+        for (std::size_t p = 0; p < paths.size(); ++p)
+            overrides.push_back({paths[p], values[p][combinations[index][p]]});
         char name[32];
         std::snprintf(name, sizeof name, "point_%04d", index);
         points[index] = run_point(workflow, overrides, folder / "points" / name, registry, logger, name);
@@ -292,8 +293,13 @@ class Bisection {
 public:
     Bisection(const Workflow& workflow, const fs::path& folder, PluginRegistry& registry,
               const std::shared_ptr<spdlog::logger>& logger)
-        : workflow_(workflow), bisect_(workflow.sweep["bisect"]), folder_(folder), registry_(registry),
-          logger_(logger), path_(bisect_["path"].get<std::string>()), until_(bisect_["until"].get<std::string>()),
+        : workflow_(workflow),
+          bisect_(workflow.sweep["bisect"]),
+          folder_(folder),
+          registry_(registry),
+          logger_(logger),
+          path_(bisect_["path"].get<std::string>()),
+          until_(bisect_["until"].get<std::string>()),
           resolution_(bisect_["resolution"].get<double>()) {
         if (workflow.sweep.contains("over"))
             for (const auto& [p, list] : workflow.sweep["over"].items()) {
@@ -327,9 +333,7 @@ private:
     };
 
     std::string over_name() const { return over_paths_.empty() ? "over" : over_paths_[0]; }
-    std::string over_text(int index) const {
-        return over_paths_.empty() ? "" : value_text(over_values_[0][index]);
-    }
+    std::string over_text(int index) const { return over_paths_.empty() ? "" : value_text(over_values_[0][index]); }
 
     // Both ends first; a transition inside the range is then halved down to the resolution.
     void run_line(int index) {
@@ -362,7 +366,8 @@ private:
         char name[64];
         std::snprintf(name, sizeof name, "line_%02d/eval_%02d", index, line.evaluations);
         // the criterion failed at any increment is a failed point: stop its loop there
-        PointResult point = run_point(workflow_, overrides, folder_ / "points" / name, registry_, logger_, name, until_);
+        PointResult point =
+            run_point(workflow_, overrides, folder_ / "points" / name, registry_, logger_, name, until_);
         ++line.evaluations;
         line.seconds += point.seconds;
         auto it = point.scalars.find(until_);
@@ -401,8 +406,11 @@ private:
             csv << over_text(static_cast<int>(index)) << ","
                 << (line.bracketed() ? format_double(0.5 * (line.low + line.high)) : "") << ","
                 << format_double(line.low) << "," << format_double(line.high) << ","
-                << (line.bracketed() ? "yes" : line.failed_low ? "below_low" : "above_high") << ","
-                << line.evaluations << "," << format_double(line.seconds) << "," << to_string(line.status) << "\n";
+                << (line.bracketed()  ? "yes"
+                    : line.failed_low ? "below_low"
+                                      : "above_high")
+                << "," << line.evaluations << "," << format_double(line.seconds) << "," << to_string(line.status)
+                << "\n";
             if (line.status != RunStatus::ok) {
                 logger_->error("bisection line {}: {}", index, line.message);
                 worst = combine_exit_codes(worst, line.status);
@@ -478,9 +486,10 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     const int count = static_cast<int>(names.size());
     std::vector<PointResult> points(count);
     parallel_for(count, threads, [&](int index) {
-        points[index] = run_point(workflow, sets[index], folder / "variants" / names[index], registry, logger,
-                                  names[index]);
-        logger->info("variant {}: {} in {:.2f} s", names[index], to_string(points[index].status), points[index].seconds);
+        points[index] =
+            run_point(workflow, sets[index], folder / "variants" / names[index], registry, logger, names[index]);
+        logger->info("variant {}: {} in {:.2f} s", names[index], to_string(points[index].status),
+                     points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", names[index], points[index].message);
     });
     auto columns = requested_columns(workflow, points);
@@ -502,11 +511,15 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     return worst;
 }
 
-void print_error(const std::exception& error) { std::cerr << "error: " << error.what() << std::endl; }
+void print_error(const std::exception& error) {
+    std::cerr << "error: " << error.what() << std::endl;
+}
 
 // FFTW wisdom is kept between runs so that planning does not dominate many small solves
 // (numerics::default_wisdom_path()).
-fs::path wisdom_file() { return numerics::default_wisdom_path(); }
+fs::path wisdom_file() {
+    return numerics::default_wisdom_path();
+}
 
 void save_wisdom(const fs::path& file) {
     if (file.empty()) return;
@@ -553,8 +566,8 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
         print_error(error);
         return kExitBadInput;
     }
-    fs::path out = options.out.empty() ? fs::path("runs") / (options.workflow.stem().string() + "-" + timestamp())
-                                       : options.out;
+    fs::path out =
+        options.out.empty() ? fs::path("runs") / (options.workflow.stem().string() + "-" + timestamp()) : options.out;
     std::unique_ptr<RunFolder> folder;
     try {
         folder = std::make_unique<RunFolder>(out, options.force);
@@ -564,7 +577,8 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
     }
     auto logger = make_logger("tribosim", folder->path() / "log.txt", options.quiet ? "warn" : options.log_level, true);
     const fs::path wisdom = wisdom_file();
-    if (!wisdom.empty() && numerics::import_wisdom(wisdom.string())) logger->debug("FFTW wisdom read from {}", wisdom.string());
+    if (!wisdom.empty() && numerics::import_wisdom(wisdom.string()))
+        logger->debug("FFTW wisdom read from {}", wisdom.string());
     int code = kExitOk;
     try {
         const Workflow& workflow = model->workflow;

@@ -14,7 +14,7 @@ enum ExitCode { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitNotConver
 struct JobOptions {
     std::filesystem::path workflow;
     std::vector<Override> overrides;
-    std::filesystem::path out;   // empty: runs/<workflow stem>-<timestamp>
+    std::filesystem::path out;  // empty: runs/<workflow stem>-<timestamp>
     bool force = false;
     int threads = 1;
     std::string log_level = "info";

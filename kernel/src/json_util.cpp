@@ -21,7 +21,9 @@ WorkflowError::WorkflowError(const std::string& file, std::vector<Diagnostic> di
                      }
                      return text;
                  }()),
-      file_(file), diagnostics_(std::move(diagnostics)) {}
+      file_(file),
+      diagnostics_(std::move(diagnostics)) {
+}
 
 void Diagnostics::throw_if_any(const std::string& file) const {
     if (!list_.empty()) throw WorkflowError(file, list_);
@@ -60,8 +62,8 @@ std::vector<std::string> closest_names(const std::string& name, const std::vecto
     for (const auto& candidate : candidates) {
         std::size_t distance = edit_distance(name, candidate);
         // a name that contains the query (or the part after the kind) is also close
-        bool contains = !name.empty() && (candidate.find(name) != std::string::npos ||
-                                          name.find(candidate) != std::string::npos);
+        bool contains =
+            !name.empty() && (candidate.find(name) != std::string::npos || name.find(candidate) != std::string::npos);
         std::size_t allowed = std::max<std::size_t>(2, std::max(name.size(), candidate.size()) / 3);
         if (distance <= allowed || contains) scored.emplace_back(contains ? 0 : distance, candidate);
     }
@@ -113,17 +115,23 @@ private:
     double sum() {
         double value = product();
         for (;;) {
-            if (accept('+')) value += product();
-            else if (accept('-')) value -= product();
-            else return value;
+            if (accept('+'))
+                value += product();
+            else if (accept('-'))
+                value -= product();
+            else
+                return value;
         }
     }
     double product() {
         double value = power();
         for (;;) {
-            if (accept('*')) value *= power();
-            else if (accept('/')) value /= power();
-            else return value;
+            if (accept('*'))
+                value *= power();
+            else if (accept('/'))
+                value /= power();
+            else
+                return value;
         }
     }
     double power() {
@@ -169,8 +177,8 @@ private:
         }
         std::string name = identifier();
         if (name == "pi") return std::numbers::pi;
-        if (name.empty()) fail(position_ < text_.size() ? "unexpected '" + text_.substr(position_, 1) + "'"
-                                                        : "unexpected end");
+        if (name.empty())
+            fail(position_ < text_.size() ? "unexpected '" + text_.substr(position_, 1) + "'" : "unexpected end");
         if (!accept('(')) fail("unknown name '" + name + "'");
         double argument = sum();
         if (!accept(')')) fail("missing ')'");

@@ -19,7 +19,9 @@ ModelNode& Model::node(const std::string& id) {
         if (n.spec.id == id) return n;
     throw std::out_of_range("no node '" + id + "'");
 }
-const ModelNode& Model::node(const std::string& id) const { return const_cast<Model*>(this)->node(id); }
+const ModelNode& Model::node(const std::string& id) const {
+    return const_cast<Model*>(this)->node(id);
+}
 bool Model::has_node(const std::string& id) const {
     return std::any_of(nodes.begin(), nodes.end(), [&](const ModelNode& n) { return n.spec.id == id; });
 }
@@ -49,8 +51,9 @@ std::string Model::dot() const {
 
 namespace {
 
-
-Range range_of(const ParamSpec& spec) { return {spec.minimum, spec.maximum, spec.exclusive_minimum}; }
+Range range_of(const ParamSpec& spec) {
+    return {spec.minimum, spec.maximum, spec.exclusive_minimum};
+}
 
 // Checks one parameter value against its spec with the value checker of checker.hpp; returns
 // the typed value or records an error.
@@ -129,8 +132,7 @@ std::string unit_text(const Unit& unit) {
 // diagnostics, and the phases that later ones rely on end by throwing them.
 class ModelBuilder {
 public:
-    ModelBuilder(Workflow workflow, PluginRegistry& registry)
-        : model_(std::make_unique<Model>()), registry_(registry) {
+    ModelBuilder(Workflow workflow, PluginRegistry& registry) : model_(std::make_unique<Model>()), registry_(registry) {
         model_->workflow = std::move(workflow);
         label_ = model_->workflow.file.string();
     }
@@ -189,13 +191,14 @@ private:
         for (const auto& s : schema.specs()) known.push_back(s.name);
         for (const auto& [key, value] : spec.params.items())
             if (!schema.find(key))
-                diagnostics_.error(path + ".params." + key,
-                                   "unknown parameter of " + spec.plugin + suggestion(key, known) +
-                                       (known.empty() ? "; it has no parameters" : ""));
+                diagnostics_.error(path + ".params." + key, "unknown parameter of " + spec.plugin +
+                                                                suggestion(key, known) +
+                                                                (known.empty() ? "; it has no parameters" : ""));
         for (const auto& param_spec : schema.specs()) {
             const std::string param_path = path + ".params." + param_spec.name;
             if (spec.params.contains(param_spec.name)) {
-                ParamValue value = check_param(param_spec, spec.params[param_spec.name], param_path, wf(), diagnostics_);
+                ParamValue value =
+                    check_param(param_spec, spec.params[param_spec.name], param_path, wf(), diagnostics_);
                 if (param_spec.type == ParamType::node)
                     if (auto* id = std::get_if<std::string>(&value)) note_reference(node, *id, param_path);
                 node.params.set(param_spec.name, value);
@@ -253,9 +256,9 @@ private:
                     }
                 ModelNode& target = model_->node(ref);
                 if (spec && target.kind != spec->node_kind) {
-                    diagnostics_.error("nodes." + node.spec.id + ".params." + param_name,
-                                       "node '" + ref + "' is a " + target.kind + " node; a " + spec->node_kind +
-                                           " node is required");
+                    diagnostics_.error(
+                        "nodes." + node.spec.id + ".params." + param_name,
+                        "node '" + ref + "' is a " + target.kind + " node; a " + spec->node_kind + " node is required");
                     continue;
                 }
                 if (spec) node.params.set_node(param_name, ref, target.instance->object.get());
@@ -297,7 +300,8 @@ private:
                 if (auto it = model_->producer.find(quantity); it != model_->producer.end())
                     diagnostics_.error("nodes." + node.spec.id,
                                        "writes '" + quantity + "', which node '" + it->second + "' writes too");
-                else model_->producer[quantity] = node.spec.id;
+                else
+                    model_->producer[quantity] = node.spec.id;
             }
             for (const auto& quantity : node.io.adds) model_->adders[quantity].push_back(node.spec.id);
         }
@@ -336,9 +340,12 @@ private:
                     continue;
                 }
                 ModelNode& node = model_->node(id);
-                if (!node.process) diagnostics_.error(path + ".nodes", "'" + id + "' is a service node and does not run");
-                else if (node.group >= 0) diagnostics_.error(path + ".nodes", "'" + id + "' is in two coupled groups");
-                else node.group = static_cast<int>(g);
+                if (!node.process)
+                    diagnostics_.error(path + ".nodes", "'" + id + "' is a service node and does not run");
+                else if (node.group >= 0)
+                    diagnostics_.error(path + ".nodes", "'" + id + "' is in two coupled groups");
+                else
+                    node.group = static_cast<int>(g);
             }
             check_group_monitor(group, path);
         }
@@ -349,7 +356,8 @@ private:
             return std::find(group.nodes.begin(), group.nodes.end(), id) != group.nodes.end();
         };
         bool monitor_ok = false;
-        if (auto dot = group.monitor.find('.'); dot != std::string::npos && model_->has_node(group.monitor.substr(0, dot)))
+        if (auto dot = group.monitor.find('.');
+            dot != std::string::npos && model_->has_node(group.monitor.substr(0, dot)))
             monitor_ok = in_group(group.monitor.substr(0, dot));
         for (const auto& producer : producers_of(group.monitor))
             if (in_group(producer)) monitor_ok = true;
@@ -452,8 +460,8 @@ private:
                 const ModelNode& dep = model_->node(d);
                 if (dep.process && dep.process->phase() != phase) {
                     if (phase == Phase::setup)
-                        diagnostics_.error("nodes." + node.spec.id, "runs once at setup but reads from '" + d +
-                                                                        "', which runs every increment");
+                        diagnostics_.error("nodes." + node.spec.id,
+                                           "runs once at setup but reads from '" + d + "', which runs every increment");
                     continue;
                 }
                 if (unit_of(dep) != unit) unit_depends[unit].insert(unit_of(dep));

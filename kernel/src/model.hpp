@@ -20,11 +20,11 @@ struct ModelNode {
     ProcessNode* process = nullptr;  // null for service plugins
     NodeIo io;
     Params params;
-    std::set<std::string> depends_on;   // node ids (same pass)
-    std::set<std::string> references;   // service node ids referenced by parameters
+    std::set<std::string> depends_on;  // node ids (same pass)
+    std::set<std::string> references;  // service node ids referenced by parameters
     bool needed = false;
-    std::string prune_reason;           // why it is not run
-    int group = -1;                     // coupling group index, -1 for none
+    std::string prune_reason;  // why it is not run
+    int group = -1;            // coupling group index, -1 for none
 };
 
 // A coupled group of the loop program (loop.coupling), by its position there.
@@ -42,10 +42,10 @@ struct Step {
 class Model {
 public:
     Workflow workflow;
-    std::vector<ModelNode> nodes;    // declaration order
-    std::vector<Step> setup_steps;   // Phase::setup nodes, once
+    std::vector<ModelNode> nodes;   // declaration order
+    std::vector<Step> setup_steps;  // Phase::setup nodes, once
     std::vector<Step> increment_steps;
-    std::map<std::string, std::string> producer;  // quantity -> writing node
+    std::map<std::string, std::string> producer;             // quantity -> writing node
     std::map<std::string, std::vector<std::string>> adders;  // quantity -> adding nodes
 
     ModelNode& node(const std::string& id);

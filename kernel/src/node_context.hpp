@@ -33,7 +33,13 @@ class Context final : public NodeContext {
 public:
     Context(Store& store, const Model& model, const ModelNode& node, const LoopState& loop, NodeStats& stats,
             RunResult& result, const std::set<std::string>& wanted, spdlog::logger& logger)
-        : store_(store), model_(model), node_(node), loop_(loop), stats_(stats), result_(result), wanted_(wanted),
+        : store_(store),
+          model_(model),
+          node_(node),
+          loop_(loop),
+          stats_(stats),
+          result_(result),
+          wanted_(wanted),
           logger_(logger) {}
 
     const Scene& scene() const override { return model_.workflow.scene; }
@@ -46,7 +52,8 @@ public:
         check_readable(name);
         if (reads_old_state(name)) {
             if (const Field* old = loop_.start.field(name)) return *old;
-            throw std::runtime_error("field '" + name + "' did not exist at the start of the increment; check has_field() first");
+            throw std::runtime_error("field '" + name +
+                                     "' did not exist at the start of the increment; check has_field() first");
         }
         auto it = store_.fields.find(name);
         if (it == store_.fields.end())

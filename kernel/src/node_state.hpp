@@ -20,8 +20,7 @@ public:
     void begin_increment(const Model& model, const Store& store);
     // Before iteration `iteration` of a coupled group of `nodes`: iteration 0 keeps the value of
     // the quantities they accumulate, later iterations restore it.
-    void begin_group_iteration(const Model& model, Store& store, const std::vector<std::string>& nodes,
-                               int iteration);
+    void begin_group_iteration(const Model& model, Store& store, const std::vector<std::string>& nodes, int iteration);
 
     bool active() const { return active_; }
     // The field at the start of the increment; nullptr if it did not exist then.
@@ -67,11 +66,15 @@ inline void IncrementState::begin_group_iteration(const Model& model, Store& sto
         for (const auto& name : model.node(id).io.accumulates) {
             auto it = store.fields.find(name);
             if (iteration == 0) {
-                if (it == store.fields.end()) group_start_[name].reset();
-                else group_start_[name] = it->second;
+                if (it == store.fields.end())
+                    group_start_[name].reset();
+                else
+                    group_start_[name] = it->second;
             } else if (const auto& start = group_start_.at(name)) {
-                if (it == store.fields.end()) store.fields.emplace(name, *start);
-                else it->second = *start;
+                if (it == store.fields.end())
+                    store.fields.emplace(name, *start);
+                else
+                    it->second = *start;
             } else if (it != store.fields.end()) {
                 store.fields.erase(it);
             }

@@ -1,17 +1,17 @@
 #include "output.hpp"
 
+#include <fftw3.h>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fftw3.h>
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
+#include "figures.hpp"
 #include "tribosim/abi.hpp"
 #include "tribosim/errors.hpp"
-#include "figures.hpp"
 #include "tribosim/numerics/npy.hpp"
 #include "version.hpp"
 
@@ -45,7 +45,8 @@ void RunFolder::commit() {
     fs::path old;
     if (fs::exists(target_, error)) {
         if (!force_) throw InputError(target_.string(), "the output folder appeared while running; not overwritten");
-        old = fs::absolute(target_).parent_path() / ("." + target_.filename().string() + ".old-" + std::to_string(getpid()));
+        old = fs::absolute(target_).parent_path() /
+              ("." + target_.filename().string() + ".old-" + std::to_string(getpid()));
         fs::rename(target_, old);
     }
     fs::rename(temporary_, target_);
@@ -70,9 +71,13 @@ std::string safe_name(const std::string& quantity) {
 
 }  // namespace
 
-void write_npy(const fs::path& file, const Field& field) { numerics::write_npy(file.string(), field); }
+void write_npy(const fs::path& file, const Field& field) {
+    numerics::write_npy(file.string(), field);
+}
 
-void write_npy(const fs::path& file, const VolumeField& volume) { numerics::write_npy(file.string(), volume); }
+void write_npy(const fs::path& file, const VolumeField& volume) {
+    numerics::write_npy(file.string(), volume);
+}
 
 void write_npy(const fs::path& file, const std::vector<double>& values) {
     numerics::write_npy(file.string(), {values.size()}, values.data());
@@ -83,7 +88,9 @@ void write_text(const fs::path& file, const std::string& text) {
     out << text;
 }
 
-void write_json(const fs::path& file, const json& value) { write_text(file, value.dump(2) + "\n"); }
+void write_json(const fs::path& file, const json& value) {
+    write_text(file, value.dump(2) + "\n");
+}
 
 std::string format_double(double value) {
     if (std::isnan(value)) return "";
@@ -156,21 +163,22 @@ json summary_json(const Model& model, const RunResult& result) {
     for (const auto& node : model.nodes) {
         const auto& stats = result.node_stats.at(node.spec.id);
         if (!node.process) {
-            if (node.needed) nodes_run.push_back(node.spec.id);  // service used by a running node
-            else nodes_skipped.push_back({{"node", node.spec.id}, {"reason", node.prune_reason}});
+            if (node.needed)
+                nodes_run.push_back(node.spec.id);  // service used by a running node
+            else
+                nodes_skipped.push_back({{"node", node.spec.id}, {"reason", node.prune_reason}});
             continue;
         }
         if (stats.runs > 0) {
             nodes_run.push_back(node.spec.id);
             timings[node.spec.id] = stats.seconds;
         } else {
-            nodes_skipped.push_back({{"node", node.spec.id},
-                                     {"reason", stats.skip_reason.empty() ? "not reached" : stats.skip_reason}});
+            nodes_skipped.push_back(
+                {{"node", node.spec.id}, {"reason", stats.skip_reason.empty() ? "not reached" : stats.skip_reason}});
         }
         if (stats.reported)
-            convergence[node.spec.id] = {{"iterations", stats.iterations},
-                                         {"residual", stats.residual},
-                                         {"converged", stats.converged}};
+            convergence[node.spec.id] = {
+                {"iterations", stats.iterations}, {"residual", stats.residual}, {"converged", stats.converged}};
         node_stats[node.spec.id] = {{"runs", stats.runs}, {"skipped", stats.skipped}, {"seconds", stats.seconds}};
         if (stats.skipped > 0 && stats.runs > 0) node_stats[node.spec.id]["skip_reason"] = stats.skip_reason;
     }

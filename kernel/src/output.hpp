@@ -18,7 +18,7 @@ public:
     RunFolder(const RunFolder&) = delete;
     RunFolder& operator=(const RunFolder&) = delete;
 
-    const std::filesystem::path& path() const { return temporary_; }   // write here
+    const std::filesystem::path& path() const { return temporary_; }  // write here
     const std::filesystem::path& target() const { return target_; }
     void commit();  // atomically move into place (replacing an old folder when forced)
 

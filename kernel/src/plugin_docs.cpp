@@ -35,8 +35,7 @@ std::string default_text(const ParamSpec& spec) {
                 return value ? "`true`" : "`false`";
             } else if constexpr (std::is_same_v<T, std::string>) {
                 // an optional node or file reference has the empty default "not given"
-                if (value.empty() && (spec.type == ParamType::node || spec.type == ParamType::file))
-                    return "not given";
+                if (value.empty() && (spec.type == ParamType::node || spec.type == ParamType::file)) return "not given";
                 return "`\"" + value + "\"`";
             } else {
                 std::string list;
@@ -216,8 +215,10 @@ json schema_json(const ParameterSchema& schema) {
         std::visit(
             [&](const auto& value) {
                 using T = std::decay_t<decltype(value)>;
-                if constexpr (std::is_same_v<T, std::monostate>) entry["required"] = true;
-                else entry["default"] = value;
+                if constexpr (std::is_same_v<T, std::monostate>)
+                    entry["required"] = true;
+                else
+                    entry["default"] = value;
             },
             spec.default_value);
         if (std::isfinite(spec.minimum)) entry["minimum"] = spec.minimum;
@@ -237,8 +238,7 @@ std::string schema_markdown(const ParameterSchema& schema) {
     out << "|---|---|---|---|---|---|\n";
     for (const auto& spec : schema.specs())
         out << "| `" << spec.name << "` | " << to_string(spec.type) << " | " << cell(spec.unit) << " | "
-            << cell(default_text(spec)) << " | " << cell(range_text(spec)) << " | " << cell(spec.description)
-            << " |\n";
+            << cell(default_text(spec)) << " | " << cell(range_text(spec)) << " | " << cell(spec.description) << " |\n";
     return out.str();
 }
 
@@ -276,12 +276,9 @@ json io_json(const PluginIo& io) {
 }
 
 json plugin_json(const LoadedPlugin& plugin) {
-    return {{"name", plugin.info->name},
-            {"kind", plugin.info->kind},
-            {"version", plugin.info->version},
-            {"summary", plugin.info->summary},
-            {"file", plugin.file.string()},
-            {"parameters", schema_json(plugin.info->schema())},
+    return {{"name", plugin.info->name},         {"kind", plugin.info->kind},
+            {"version", plugin.info->version},   {"summary", plugin.info->summary},
+            {"file", plugin.file.string()},      {"parameters", schema_json(plugin.info->schema())},
             {"io", io_json(describe_io(plugin))}};
 }
 

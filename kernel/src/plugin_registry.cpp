@@ -30,8 +30,10 @@ std::vector<fs::path> PluginRegistry::default_directories() {
     return directories;
 }
 
-PluginRegistry::PluginRegistry() : directories_(default_directories()) {}
-PluginRegistry::PluginRegistry(std::vector<fs::path> directories) : directories_(std::move(directories)) {}
+PluginRegistry::PluginRegistry() : directories_(default_directories()) {
+}
+PluginRegistry::PluginRegistry(std::vector<fs::path> directories) : directories_(std::move(directories)) {
+}
 
 std::map<std::string, std::vector<fs::path>> PluginRegistry::scan() const {
     std::map<std::string, std::vector<fs::path>> found;
@@ -68,8 +70,8 @@ std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
         for (const auto& [known_name, files] : found) known.push_back(known_name);
         std::string searched;
         for (const auto& d : directories_) searched += (searched.empty() ? "" : ", ") + d.string();
-        throw InputError("", "unknown plugin '" + name + "'" + suggestion(name, known) +
-                                 "; searched " + (searched.empty() ? "no directory" : searched));
+        throw InputError("", "unknown plugin '" + name + "'" + suggestion(name, known) + "; searched " +
+                                 (searched.empty() ? "no directory" : searched));
     }
     if (it->second.size() > 1)
         throw InputError("", "plugin '" + name + "' is provided twice: " + it->second[0].string() + " and " +
@@ -84,12 +86,15 @@ std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
         throw InputError("", "cannot open plugin library " + file.string() + ": " + error.what());
     }
     if (!plugin->library.has("tribosim_plugin_info"))
-        throw InputError("", file.string() + " is not a tribosim plugin: it has no entry point 'tribosim_plugin_info'"
-                                             " (a plugin declares one with TRIBOSIM_PLUGIN)");
+        throw InputError("", file.string() +
+                                 " is not a tribosim plugin: it has no entry point 'tribosim_plugin_info'"
+                                 " (a plugin declares one with TRIBOSIM_PLUGIN)");
     using InfoFunction = const PluginInfo*();
     auto& entry = plugin->library.get_alias<InfoFunction>("tribosim_plugin_info");
     const PluginInfo* info = entry();
-    if (!info) throw InputError("", "plugin " + file.string() + ": its entry point 'tribosim_plugin_info' returned no PluginInfo");
+    if (!info)
+        throw InputError("",
+                         "plugin " + file.string() + ": its entry point 'tribosim_plugin_info' returned no PluginInfo");
     // The ABI version is the first member: read it before trusting the rest of the layout.
     int abi = *reinterpret_cast<const int*>(info);
     if (abi != kAbiVersion)
@@ -107,8 +112,8 @@ std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
     if (std::find(kinds.begin(), kinds.end(), info->kind) == kinds.end()) {
         std::string known;
         for (const auto& kind : kinds) known += (known.empty() ? "" : ", ") + kind;
-        throw InputError("", "plugin " + file.string() + " declares the unknown kind '" + info->kind +
-                                 "'; the kinds are " + known);
+        throw InputError(
+            "", "plugin " + file.string() + " declares the unknown kind '" + info->kind + "'; the kinds are " + known);
     }
     if (std::string(info->name).rfind(std::string(info->kind) + ".", 0) != 0)
         throw InputError("", "plugin " + file.string() + ": name '" + info->name + "' must start with its kind '" +

@@ -59,15 +59,20 @@ std::string joined(const std::vector<std::string>& ids) {
 class Runner {
 public:
     Runner(Model& model, Store& store, const RunOptions& options)
-        : model_(model), store_(store), options_(options), loop_(model.workflow.loop),
+        : model_(model),
+          store_(store),
+          options_(options),
+          loop_(model.workflow.loop),
           logger_(options.logger ? options.logger : std::make_shared<spdlog::logger>("kernel")),
-          previous_monitor_(loop_.coupling.size()), current_monitor_(loop_.coupling.size()),
+          previous_monitor_(loop_.coupling.size()),
+          current_monitor_(loop_.coupling.size()),
           previous_relaxed_(loop_.coupling.size()) {
         collect_wanted();
         for (const auto& node : model_.nodes) {
             auto& stats = result_.node_stats[node.spec.id];
             if (!node.needed) stats.skip_reason = node.prune_reason;
-            if (node.needed && node.process) node_loggers_[node.spec.id] = child_logger("node." + node.spec.id, *logger_);
+            if (node.needed && node.process)
+                node_loggers_[node.spec.id] = child_logger("node." + node.spec.id, *logger_);
         }
         result_.group_stats.resize(loop_.coupling.size());
     }
@@ -189,9 +194,11 @@ private:
             stats.reported = true;
             throw RunStop(RunStatus::not_converged, node.spec.id + " did not converge: " + error.what());
         } catch (const InputError& error) {
-            throw RunStop(RunStatus::bad_input, node.spec.id + " (" + node.spec.plugin + "): bad input: " + error.what());
+            throw RunStop(RunStatus::bad_input,
+                          node.spec.id + " (" + node.spec.plugin + "): bad input: " + error.what());
         } catch (const std::logic_error& error) {
-            throw RunStop(RunStatus::failed, node.spec.id + " (" + node.spec.plugin + "): internal error: " + error.what());
+            throw RunStop(RunStatus::failed,
+                          node.spec.id + " (" + node.spec.plugin + "): internal error: " + error.what());
         } catch (const std::exception& error) {
             throw RunStop(RunStatus::failed, node.spec.id + " (" + node.spec.plugin + ") failed: " + error.what());
         }

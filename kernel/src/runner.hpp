@@ -54,7 +54,7 @@ std::string_view to_string(RunStatus status);
 
 struct RunResult {
     RunStatus status = RunStatus::ok;
-    std::string message;        // for every status but ok
+    std::string message;  // for every status but ok
     int increments_done = 0;
     std::string stopped_early;  // why the loop ended before its last increment
     double seconds = 0.0;

@@ -25,7 +25,9 @@ double LoadProgram::at(double time) const {
     return value;
 }
 
-double LoadProgram::rise_time() const { return kind == Kind::ramp && rate > 0 ? (to - from) / rate : 0.0; }
+double LoadProgram::rise_time() const {
+    return kind == Kind::ramp && rate > 0 ? (to - from) / rate : 0.0;
+}
 
 const NodeSpec* Workflow::node(const std::string& id) const {
     for (const auto& spec : nodes)
@@ -150,8 +152,10 @@ Material read_material(const std::string& name, const json& value, Diagnostics& 
 void read_scene(const json& value, Scene& scene, Diagnostics& diagnostics) {
     ObjectChecker checker(value, "scene", diagnostics, {"grid", "materials", "bodies"});
     if (!checker.ok()) return;
-    if (const json* grid = checker.get("grid")) read_grid(*grid, scene.grid, diagnostics);
-    else checker.missing("grid");
+    if (const json* grid = checker.get("grid"))
+        read_grid(*grid, scene.grid, diagnostics);
+    else
+        checker.missing("grid");
 
     std::map<std::string, Material> materials;
     if (const json* list = checker.get("materials")) {
@@ -188,7 +192,8 @@ void read_scene(const json& value, Scene& scene, Diagnostics& diagnostics) {
             if (it == materials.end())
                 diagnostics.error(body_checker.path("material"),
                                   "unknown material '" + *material + "'" + suggestion(*material, names));
-            else body.material = it->second;
+            else
+                body.material = it->second;
         }
         body.speed = body_checker.number("speed", false, "m/s", -1e3, 1e3).value_or(0.0);
         body.bulk_temperature = body_checker.number("bulk_temperature", false, "K", 0.0, 1e4, true).value_or(293.15);
@@ -229,10 +234,12 @@ void read_loop(const json& value, const Scene& scene, LoopProgram& loop, Diagnos
                           {"type", "load", "increments", "time_step", "duration", "sliding_speed", "coupling"});
     if (!checker.ok()) return;
     auto type = checker.string("type", true, {"single", "increments"});
-    loop.type = type == std::optional<std::string>("increments") ? LoopProgram::Type::increments
-                                                                  : LoopProgram::Type::single;
-    if (const json* load = checker.get("load")) read_load(*load, "loop.load", loop.load, diagnostics);
-    else checker.missing("load");
+    loop.type =
+        type == std::optional<std::string>("increments") ? LoopProgram::Type::increments : LoopProgram::Type::single;
+    if (const json* load = checker.get("load"))
+        read_load(*load, "loop.load", loop.load, diagnostics);
+    else
+        checker.missing("load");
     loop.sliding_speed = std::abs(scene.sliding_speed());
     if (auto speed = checker.number("sliding_speed", false, "m/s", 0.0, 1e3)) loop.sliding_speed = *speed;
 
@@ -245,8 +252,10 @@ void read_loop(const json& value, const Scene& scene, LoopProgram& loop, Diagnos
         auto time_step = checker.number("time_step", false, "s", 0.0, 1e9, true);
         auto duration = checker.number("duration", false, "s", 0.0, 1e12, true);
         if (time_step && duration) diagnostics.error("loop", "give 'time_step' or 'duration', not both");
-        if (time_step) loop.time_step = *time_step;
-        else if (duration) loop.time_step = *duration / loop.increments;
+        if (time_step)
+            loop.time_step = *time_step;
+        else if (duration)
+            loop.time_step = *duration / loop.increments;
         else if (loop.load.kind == LoadProgram::Kind::ramp && loop.load.rise_time() > 0)
             loop.time_step = loop.load.rise_time() / loop.increments;
         else if (!checker.has("time_step") && !checker.has("duration"))
@@ -268,8 +277,10 @@ void read_loop(const json& value, const Scene& scene, LoopProgram& loop, Diagnos
                     diagnostics.error(g.path("nodes"), "must list at least two node ids");
                 } else {
                     for (const auto& id : *nodes) {
-                        if (id.is_string()) group.nodes.push_back(id.get<std::string>());
-                        else diagnostics.error(g.path("nodes"), "node ids must be strings");
+                        if (id.is_string())
+                            group.nodes.push_back(id.get<std::string>());
+                        else
+                            diagnostics.error(g.path("nodes"), "node ids must be strings");
                     }
                 }
                 group.monitor = g.string("monitor", true).value_or("");
@@ -291,8 +302,10 @@ std::vector<std::string> string_list(const json* value, const std::string& path,
         return result;
     }
     for (std::size_t i = 0; i < value->size(); ++i) {
-        if ((*value)[i].is_string()) result.push_back((*value)[i].get<std::string>());
-        else diagnostics.error(path + "." + std::to_string(i), "must be a string");
+        if ((*value)[i].is_string())
+            result.push_back((*value)[i].get<std::string>());
+        else
+            diagnostics.error(path + "." + std::to_string(i), "must be a string");
     }
     return result;
 }
@@ -370,14 +383,17 @@ void check_sweep(const json& sweep, Diagnostics& diagnostics) {
                 if (!values.is_array() || values.empty() ||
                     !std::all_of(values.begin(), values.end(), [](const json& v) { return v.is_number(); }))
                     diagnostics.error(join_path(path, key), "must be a list of numbers");
-                else if (length && values.size() != length) diagnostics.error(join_path(path, key), "length differs");
-                else length = values.size();
+                else if (length && values.size() != length)
+                    diagnostics.error(join_path(path, key), "length differs");
+                else
+                    length = values.size();
             }
         };
         if (reference->is_array())
             for (std::size_t i = 0; i < reference->size(); ++i)
                 check_set((*reference)[i], "sweep.reference_points." + std::to_string(i));
-        else check_set(*reference, "sweep.reference_points");
+        else
+            check_set(*reference, "sweep.reference_points");
     }
 }
 
@@ -388,7 +404,8 @@ void check_variants(const json& variants, Diagnostics& diagnostics) {
     }
     for (const auto& [name, sets] : variants.items()) {
         if (!valid_identifier(name)) diagnostics.error("variants." + name, "variant names must match [a-z][a-z0-9_]*");
-        if (name == "base") diagnostics.error("variants.base", "'base' is the workflow as written; choose another name");
+        if (name == "base")
+            diagnostics.error("variants.base", "'base' is the workflow as written; choose another name");
         if (!sets.is_object()) diagnostics.error("variants." + name, "must be an object of {path: value}");
     }
 }
@@ -428,9 +445,9 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
     workflow.raw = raw;
 
     {
-        ObjectChecker top(raw, "", diagnostics,
-                          {"schema", "description", "parameters", "scene", "nodes", "loop", "sweep", "variants",
-                           "outputs"});
+        ObjectChecker top(
+            raw, "", diagnostics,
+            {"schema", "description", "parameters", "scene", "nodes", "loop", "sweep", "variants", "outputs"});
         if (auto schema = top.string("schema", true); schema && *schema != kWorkflowSchema)
             diagnostics.error("schema", "unsupported schema '" + *schema + "', expected '" + kWorkflowSchema + "'");
         top.string("description", false);
@@ -458,8 +475,10 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
         if (key != "parameters" && key != "sweep" && key != "variants") substitute(item, parameters, key, diagnostics);
     workflow.resolved = resolved;
 
-    if (const json* scene = find_path(resolved, "scene")) read_scene(*scene, workflow.scene, diagnostics);
-    else diagnostics.error("scene", "required key is missing");
+    if (const json* scene = find_path(resolved, "scene"))
+        read_scene(*scene, workflow.scene, diagnostics);
+    else
+        diagnostics.error("scene", "required key is missing");
 
     if (const json* nodes = find_path(resolved, "nodes"); nodes && nodes->is_object() && !nodes->empty()) {
         for (const auto& [id, item] : nodes->items()) {
@@ -482,10 +501,14 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
         diagnostics.error("nodes", nodes ? "must be a non-empty object of nodes" : "required key is missing");
     }
 
-    if (const json* loop = find_path(resolved, "loop")) read_loop(*loop, workflow.scene, workflow.loop, diagnostics);
-    else diagnostics.error("loop", "required key is missing");
-    if (const json* outputs = find_path(resolved, "outputs")) read_outputs(*outputs, workflow.outputs, diagnostics);
-    else diagnostics.error("outputs", "required key is missing");
+    if (const json* loop = find_path(resolved, "loop"))
+        read_loop(*loop, workflow.scene, workflow.loop, diagnostics);
+    else
+        diagnostics.error("loop", "required key is missing");
+    if (const json* outputs = find_path(resolved, "outputs"))
+        read_outputs(*outputs, workflow.outputs, diagnostics);
+    else
+        diagnostics.error("outputs", "required key is missing");
 
     // Errors so far leave a workflow whose nodes can still be checked; structural ones cannot.
     bool structural = workflow.nodes.empty() || !resolved.contains("scene") || !resolved.contains("loop") ||

@@ -16,11 +16,11 @@ inline constexpr const char* kWorkflowSchema = "tribosim.workflow/1";
 struct LoadProgram {
     enum class Kind { constant, ramp, cycles };
     Kind kind = Kind::constant;
-    double value = 0.0;                           // constant, N
-    double rate = 0.0, from = 0.0, to = 0.0;      // ramp: N/s, N, N
+    double value = 0.0;                                 // constant, N
+    double rate = 0.0, from = 0.0, to = 0.0;            // ramp: N/s, N, N
     double minimum = 0.0, maximum = 0.0, period = 0.0;  // cycles: N, N, s
-    double at(double time) const;                 // N
-    double rise_time() const;                     // s, ramp only
+    double at(double time) const;                       // N
+    double rise_time() const;                           // s, ramp only
 };
 
 struct CouplingGroup {
@@ -28,7 +28,7 @@ struct CouplingGroup {
     std::string monitor;             // field name or "node.scalar"
     double tolerance = 1e-4;
     double relaxation = 1.0;
-    std::string relax;               // field to under-relax (empty: none)
+    std::string relax;  // field to under-relax (empty: none)
     int max_iterations = 50;
 };
 
@@ -50,7 +50,7 @@ struct FieldRequest {
 struct OutputRequest {
     std::vector<std::string> scalars;  // "node.quantity" or "node.*"
     std::vector<FieldRequest> fields;
-    std::vector<std::string> series;   // as scalars
+    std::vector<std::string> series;  // as scalars
 };
 
 struct NodeSpec {
@@ -67,8 +67,8 @@ struct Workflow {
     std::vector<NodeSpec> nodes;
     LoopProgram loop;
     OutputRequest outputs;
-    json sweep;                  // null when absent
-    json variants;               // null when absent
+    json sweep;     // null when absent
+    json variants;  // null when absent
     // Problems that do not stop the node checks (so that all are reported at once); the model
     // builder reports them together with its own.
     std::vector<Diagnostic> problems;

@@ -67,8 +67,7 @@ ParameterSchema& ParameterSchema::boolean(const std::string& name, const std::st
 }
 
 ParameterSchema& ParameterSchema::string(const std::string& name, const std::string& description,
-                                         std::optional<std::string> default_value,
-                                         std::vector<std::string> choices) {
+                                         std::optional<std::string> default_value, std::vector<std::string> choices) {
     ParamSpec spec;
     spec.name = name;
     spec.type = ParamType::string;

@@ -22,7 +22,9 @@ Boundary boundary_from_string(const std::string& text) {
     throw std::invalid_argument("unknown boundary '" + text + "' (non_periodic, periodic, line_contact)");
 }
 
-double VolumeField::max() const { return argmax().value; }
+double VolumeField::max() const {
+    return argmax().value;
+}
 
 VolumeField::Location VolumeField::argmax() const {
     Location best{-std::numeric_limits<double>::infinity(), 0, 0, 0};
@@ -49,13 +51,14 @@ int Scene::body_index(const std::string& name) const {
 
 Plugin::~Plugin() = default;
 NodeContext::~NodeContext() = default;
-std::optional<std::string> ProcessNode::skip_reason(const NodeContext&) const { return std::nullopt; }
+std::optional<std::string> ProcessNode::skip_reason(const NodeContext&) const {
+    return std::nullopt;
+}
 
 const std::vector<std::string>& plugin_kinds() {
-    static const std::vector<std::string> kinds{"surface",   "contact",          "stress", "thermal",
-                                                "friction",  "wear",             "criterion",
-                                                "hardness_profile", "growth", "layer_material",
-                                                "wear_coefficient"};
+    static const std::vector<std::string> kinds{"surface",  "contact",        "stress",          "thermal",
+                                                "friction", "wear",           "criterion",       "hardness_profile",
+                                                "growth",   "layer_material", "wear_coefficient"};
     return kinds;
 }
 

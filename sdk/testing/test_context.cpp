@@ -60,8 +60,7 @@ void TestContext::begin_coupling_iteration(int iteration, const NodeIo& io) {
 }
 // ---- end of managed old state ----
 
-Scene make_scene(int nx, int ny, double spacing, Boundary boundary, const Material& upper,
-                 const Material& lower) {
+Scene make_scene(int nx, int ny, double spacing, Boundary boundary, const Material& upper, const Material& lower) {
     Scene scene;
     scene.grid = Grid{nx, ny, spacing, spacing, boundary};
     scene.bodies[0].name = "upper";

@@ -8,8 +8,8 @@
 // the role of wear in the contact width, the criterion's direction in speed) and the pruning
 // rule "only the effects a scene calls for"; the quantitative comparison at full resolution is in
 // docs/validation.md.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -133,7 +133,7 @@ TEST_CASE("Paper C criterion: more than 10 % of the contact above T_crit at a hi
     const Run slow = run_point("criterion_slow", kPaperC, 600, 0.5, reduced(30));
     const Run fast = run_point("criterion_fast", kPaperC, 600, 6.0, reduced(30));
     INFO("area fraction above T_crit: " << slow.summary["scalars"]["criterion.area_fraction_above"] << " at 0.5 m/s, "
-                                         << fast.summary["scalars"]["criterion.area_fraction_above"] << " at 6 m/s");
+                                        << fast.summary["scalars"]["criterion.area_fraction_above"] << " at 6 m/s");
     CHECK(slow.summary["scalars"]["criterion.failed"].get<double>() == 0.0);
     CHECK(fast.summary["scalars"]["criterion.failed"].get<double>() == 1.0);
     CHECK(fast.summary["scalars"]["criterion.first_failed_increment"].get<double>() >= 0.0);

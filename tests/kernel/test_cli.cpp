@@ -19,9 +19,13 @@ namespace {
 const std::string kWorkflows = TRIBOSIM_TEST_WORKFLOWS;
 const std::string kPlugins = TRIBOSIM_TEST_PLUGIN_DIR;
 
-std::string workflow(const std::string& name) { return shell_quote(kWorkflows + "/" + name); }
+std::string workflow(const std::string& name) {
+    return shell_quote(kWorkflows + "/" + name);
+}
 
-json read_json(const std::string& path) { return json::parse(read_file(path)); }
+json read_json(const std::string& path) {
+    return json::parse(read_file(path));
+}
 
 // Reads a little-endian float64 .npy written by tribosim: returns (shape, values).
 std::pair<std::vector<long>, std::vector<double>> read_npy(const std::string& path) {
@@ -121,15 +125,14 @@ TEST_CASE("an increment run writes a complete run folder") {
 
     SECTION("an existing folder is not overwritten without --force") {
         auto before = read_file(out + "/summary.json");
-        CliResult again = run_tribosim("run " + workflow("base.json") + " --quiet --set parameters.load=50 --out " +
-                                           shell_quote(out),
-                                       kPlugins);
+        CliResult again = run_tribosim(
+            "run " + workflow("base.json") + " --quiet --set parameters.load=50 --out " + shell_quote(out), kPlugins);
         CHECK(again.exit_code == 2);
         CHECK_THAT(again.output, Catch::Contains("exists"));
         CHECK(read_file(out + "/summary.json") == before);
-        CliResult forced = run_tribosim("run " + workflow("base.json") + " --quiet --force --set parameters.load=50 --out " +
-                                            shell_quote(out),
-                                        kPlugins);
+        CliResult forced = run_tribosim(
+            "run " + workflow("base.json") + " --quiet --force --set parameters.load=50 --out " + shell_quote(out),
+            kPlugins);
         CHECK(forced.exit_code == 0);
         CHECK(read_json(out + "/summary.json")["scalars"]["contact.load"].get<double>() == Approx(50.0));
     }
@@ -137,10 +140,10 @@ TEST_CASE("an increment run writes a complete run folder") {
 
 TEST_CASE("only the nodes a requested output needs run; the summary says why the others did not") {
     std::string out = fresh_directory("pruning") + "/run";
-    CliResult result = run_tribosim("run " + workflow("base.json") +
-                                        " --quiet --set 'outputs={\"scalars\": [\"contact.load\"]}' --out " +
-                                        shell_quote(out),
-                                    kPlugins);
+    CliResult result =
+        run_tribosim("run " + workflow("base.json") +
+                         " --quiet --set 'outputs={\"scalars\": [\"contact.load\"]}' --out " + shell_quote(out),
+                     kPlugins);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
     json summary = read_json(out + "/summary.json");
@@ -155,7 +158,8 @@ TEST_CASE("only the nodes a requested output needs run; the summary says why the
     std::string single = fresh_directory("pruning_single") + "/run";
     result = run_tribosim("run " + workflow("base.json") +
                               " --quiet --set 'loop={\"type\": \"single\", \"load\": 10}' "
-                              "--set 'outputs={\"scalars\": [\"contact.load\"]}' --out " + shell_quote(single),
+                              "--set 'outputs={\"scalars\": [\"contact.load\"]}' --out " +
+                              shell_quote(single),
                           kPlugins);
     REQUIRE(result.exit_code == 0);
     summary = read_json(single + "/summary.json");
@@ -165,10 +169,10 @@ TEST_CASE("only the nodes a requested output needs run; the summary says why the
 
 TEST_CASE("a node with nothing to do is skipped and the summary says why") {
     std::string out = fresh_directory("skip") + "/run";
-    CliResult result = run_tribosim("run " + workflow("base.json") +
-                                        " --quiet --set 'loop={\"type\": \"single\", \"load\": 0}' --out " +
-                                        shell_quote(out),
-                                    kPlugins);
+    CliResult result =
+        run_tribosim("run " + workflow("base.json") +
+                         " --quiet --set 'loop={\"type\": \"single\", \"load\": 0}' --out " + shell_quote(out),
+                     kPlugins);
     REQUIRE(result.exit_code == 0);
     json summary = read_json(out + "/summary.json");
     bool found = false;
@@ -202,11 +206,12 @@ TEST_CASE("a coupled group iterates to its fixed point; relaxation tames an osci
 
 TEST_CASE("sweeps: a cartesian grid and a bisection for the transition") {
     std::string grid = fresh_directory("sweep_grid") + "/run";
-    CliResult result = run_tribosim(
-        "run " + workflow("base.json") +
-            " --quiet --threads 2 --set 'sweep={\"grid\": {\"parameters.load\": [50, 200], \"parameters.rate\": [0, 1e-12]}}'"
-            " --out " + shell_quote(grid),
-        kPlugins);
+    CliResult result = run_tribosim("run " + workflow("base.json") +
+                                        " --quiet --threads 2 --set 'sweep={\"grid\": {\"parameters.load\": [50, 200], "
+                                        "\"parameters.rate\": [0, 1e-12]}}'"
+                                        " --out " +
+                                        shell_quote(grid),
+                                    kPlugins);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
     std::string csv = read_file(grid + "/sweep.csv");
@@ -222,7 +227,8 @@ TEST_CASE("sweeps: a cartesian grid and a bisection for the transition") {
             " --quiet --set 'loop={\"type\": \"single\", \"load\": \"$load\"}'"
             " --set 'sweep={\"bisect\": {\"path\": \"parameters.load\", \"low\": 10, \"high\": 400, "
             "\"resolution\": 0.5, \"until\": \"limit.failed\"}, \"over\": {\"parameters.rate\": [0, 1e-12]}}'"
-            " --out " + shell_quote(bisect),
+            " --out " +
+            shell_quote(bisect),
         kPlugins);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
@@ -241,7 +247,8 @@ TEST_CASE("sweeps: a cartesian grid and a bisection for the transition") {
         "run " + workflow("base.json") +
             " --quiet --set 'sweep={\"bisect\": {\"path\": \"parameters.load\", \"low\": 100, \"high\": 400, "
             "\"resolution\": 1, \"until\": \"limit.failed\"}}'"
-            " --out " + shell_quote(ramp),
+            " --out " +
+            shell_quote(ramp),
         kPlugins);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
@@ -256,9 +263,9 @@ TEST_CASE("sweeps: a cartesian grid and a bisection for the transition") {
 }
 
 TEST_CASE("a sweep or variants set to null run the workflow as one point") {
-    CliResult result = run_tribosim("validate " + workflow("base.json") +
-                                        " --set 'sweep={\"grid\": {\"parameters.load\": [1]}}' --set sweep=null",
-                                    kPlugins);
+    CliResult result = run_tribosim(
+        "validate " + workflow("base.json") + " --set 'sweep={\"grid\": {\"parameters.load\": [1]}}' --set sweep=null",
+        kPlugins);
     INFO(result.output);
     CHECK(result.exit_code == 0);
 }
@@ -267,7 +274,8 @@ TEST_CASE("variants run side by side") {
     std::string out = fresh_directory("variants") + "/run";
     CliResult result = run_tribosim("run " + workflow("base.json") +
                                         " --quiet --set 'variants={\"no_wear\": {\"parameters.rate\": 0}, "
-                                        "\"double\": {\"parameters.rate\": 2e-12}}' --out " + shell_quote(out),
+                                        "\"double\": {\"parameters.rate\": 2e-12}}' --out " +
+                                        shell_quote(out),
                                     kPlugins);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
@@ -318,8 +326,8 @@ TEST_CASE("every subcommand answers --help and -h with its usage, and does nothi
         }
     }
     SECTION("help after other arguments, and 'tribosim help COMMAND'") {
-        CliResult run = run_tribosim("run " + workflow("base.json") + " --out " + shell_quote(dir + "/run") + " --help",
-                                     kPlugins);
+        CliResult run =
+            run_tribosim("run " + workflow("base.json") + " --out " + shell_quote(dir + "/run") + " --help", kPlugins);
         CHECK(run.exit_code == 0);
         CHECK_THAT(run.output, Catch::Contains("--set PATH=JSON"));
         CHECK_FALSE(fs::exists(dir + "/run"));

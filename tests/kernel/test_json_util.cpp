@@ -13,7 +13,7 @@ TEST_CASE("expressions evaluate with precedence, parameters and functions") {
     CHECK(evaluate_expression("1 + 2 * 3", parameters) == 7.0);
     CHECK(evaluate_expression("(1 + 2) * 3", parameters) == 9.0);
     CHECK(evaluate_expression("2 ^ 3 ^ 2", parameters) == 512.0);  // right associative
-    CHECK(evaluate_expression("-2 ^ 2", parameters) == 4.0);  // unary minus binds tighter, as documented
+    CHECK(evaluate_expression("-2 ^ 2", parameters) == 4.0);       // unary minus binds tighter, as documented
     CHECK(evaluate_expression("$load * 480e-6 / $length", parameters) == Approx(600.0 * 480e-6 / 3.4e-3));
     CHECK(evaluate_expression("sqrt(16) + 2 * pi", parameters) == Approx(4.0 + 2.0 * M_PI));
     CHECK_THROWS_WITH(evaluate_expression("$missing + 1", parameters), Catch::Contains("unknown parameter 'missing'"));

@@ -34,7 +34,9 @@ std::string refusal(const std::string& name, std::vector<fs::path> directories =
     return "";
 }
 
-std::string file_of(const std::string& name) { return (fs::path(kBroken) / (name + ".so")).string(); }
+std::string file_of(const std::string& name) {
+    return (fs::path(kBroken) / (name + ".so")).string();
+}
 
 std::string workflow(const std::string& name) {
     return shell_quote(std::string(TRIBOSIM_TEST_WORKFLOWS) + "/" + name);
@@ -84,7 +86,8 @@ TEST_CASE("loader: a plugin of another ABI is refused with the file and both ver
 TEST_CASE("loader: a PluginInfo of another size is refused before it is read") {
     std::string message = refusal("contact.test_info_size");
     CHECK_THAT(message, Catch::Contains(file_of("contact.test_info_size")));
-    CHECK_THAT(message, Catch::Contains("PluginInfo of " + std::to_string(sizeof(tribosim::PluginInfo) + 8) + " bytes"));
+    CHECK_THAT(message,
+               Catch::Contains("PluginInfo of " + std::to_string(sizeof(tribosim::PluginInfo) + 8) + " bytes"));
     CHECK_THAT(message, Catch::Contains("expects " + std::to_string(sizeof(tribosim::PluginInfo))));
 }
 
@@ -123,9 +126,9 @@ TEST_CASE("loader: a well-formed plugin of the broken folder loads; a refused on
 }
 
 TEST_CASE("kernel: a plugin whose factory makes another kind than it declares is refused (exit 2)") {
-    CliResult result = run_tribosim("validate " + workflow("base.json") +
-                                        " --set nodes.contact.plugin=contact.test_wrong_interface",
-                                    kPlugins + ":" + kBroken);
+    CliResult result =
+        run_tribosim("validate " + workflow("base.json") + " --set nodes.contact.plugin=contact.test_wrong_interface",
+                     kPlugins + ":" + kBroken);
     INFO(result.output);
     CHECK(result.exit_code == 2);
     CHECK_THAT(result.output, Catch::Contains("nodes.contact"));

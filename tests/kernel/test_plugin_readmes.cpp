@@ -50,8 +50,7 @@ TEST_CASE("every plugin folder is an installed plugin and every installed plugin
     REQUIRE(listing.exit_code == 0);
     const nlohmann::json listed = nlohmann::json::parse(listing.output);
     std::set<std::string> installed;
-    for (const auto& plugin : listed["plugins"])
-        installed.insert(plugin["name"].get<std::string>());
+    for (const auto& plugin : listed["plugins"]) installed.insert(plugin["name"].get<std::string>());
     const std::set<std::string> folders = plugin_folders();
     CHECK(folders.size() >= 20);
     CHECK(installed == folders);

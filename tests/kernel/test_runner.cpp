@@ -131,9 +131,8 @@ TEST_CASE("each node logs under its own name into the run's sinks") {
     CHECK_THAT(text.str(), Catch::Contains("[node.contact] hello"));
 
     std::string out = fresh_directory("named_loggers") + "/run";
-    CliResult result = run_tribosim("run " + shell_quote(kWorkflows + "/coupled.json") + " --quiet --out " +
-                                        shell_quote(out),
-                                    kPlugins);
+    CliResult result = run_tribosim(
+        "run " + shell_quote(kWorkflows + "/coupled.json") + " --quiet --out " + shell_quote(out), kPlugins);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
     std::string log = read_file(out + "/log.txt");
@@ -155,11 +154,11 @@ TEST_CASE("workflow keys and plugin parameters are checked by one value checker,
     CHECK(check_integer(json(3.0), "n", {}, diagnostics) == 3);
     CHECK(diagnostics.list().size() == 2);
 
-    CliResult key = run_tribosim("validate " + shell_quote(kWorkflows + "/base.json") + " --set loop.increments=0",
-                                 kPlugins);
-    CliResult parameter = run_tribosim("validate " + shell_quote(kWorkflows + "/base.json") +
-                                           " --set nodes.contact.params.fail_at_increment=-1",
-                                       kPlugins);
+    CliResult key =
+        run_tribosim("validate " + shell_quote(kWorkflows + "/base.json") + " --set loop.increments=0", kPlugins);
+    CliResult parameter = run_tribosim(
+        "validate " + shell_quote(kWorkflows + "/base.json") + " --set nodes.contact.params.fail_at_increment=-1",
+        kPlugins);
     CHECK(key.exit_code == 2);
     CHECK(parameter.exit_code == 2);
     CHECK_THAT(key.output, Catch::Contains("loop.increments: value 0 is out of range: must be >= 1"));

@@ -36,7 +36,8 @@ void check_scalar(const json& scalars, const std::string& name, const json& expe
     if (expected.contains("value")) {
         const double reference = expected["value"].get<double>();
         double tolerance = 0.0;
-        if (expected.contains("rel_tol")) tolerance = std::max(tolerance, expected["rel_tol"].get<double>() * std::abs(reference));
+        if (expected.contains("rel_tol"))
+            tolerance = std::max(tolerance, expected["rel_tol"].get<double>() * std::abs(reference));
         if (expected.contains("abs_tol")) tolerance = std::max(tolerance, expected["abs_tol"].get<double>());
         REQUIRE((expected.contains("rel_tol") || expected.contains("abs_tol")));
         CHECK(std::abs(value - reference) <= tolerance);

@@ -26,8 +26,8 @@ public:
     void run(tribosim::NodeContext& context) override {
         if (context.load() > max_load_)
             throw tribosim::InputError("", "load " + std::to_string(context.load()) +
-                                               " N is above what the surface can carry (" +
-                                               std::to_string(max_load_) + " N)");
+                                               " N is above what the surface can carry (" + std::to_string(max_load_) +
+                                               " N)");
         const auto& grid = context.scene().grid;
         context.output("pressure").setConstant(context.load() / grid.area());
         context.set_scalar("load", context.load());

@@ -40,8 +40,9 @@ Field direct(const Grid& grid, const std::function<double(int, int)>& kernel, co
             double sum = 0.0;
             for (int k = 0; k < grid.nx; ++k)
                 for (int l = 0; l < grid.ny; ++l)
-                    sum += kernel(wrapped(i - k, grid.nx, grid.periodic_x()), wrapped(j - l, grid.ny, grid.periodic_y())) *
-                           in(k, l);
+                    sum +=
+                        kernel(wrapped(i - k, grid.nx, grid.periodic_x()), wrapped(j - l, grid.ny, grid.periodic_y())) *
+                        in(k, l);
             out(i, j) = sum;
         }
     return out;
@@ -60,7 +61,9 @@ double relative_error(const Field& result, const Field& reference) {
 }
 
 // even in both offsets (like Boussinesq)
-double even_kernel(int di, int dj) { return 1.0 / (1.0 + di * di + 0.7 * dj * dj); }
+double even_kernel(int di, int dj) {
+    return 1.0 / (1.0 + di * di + 0.7 * dj * dj);
+}
 // no symmetry at all (like a thermal or Cerruti kernel)
 double odd_kernel(int di, int dj) {
     return std::exp(-0.3 * (di + 2.0)) * (di > -2 ? 1.0 : 0.2) / (1.0 + std::abs(dj)) + 0.05 * dj + 0.01 * di * dj;
@@ -112,8 +115,8 @@ TEST_CASE("FFT convolution matches direct summation", "[convolution]") {
         CHECK(relative_error(out, reference) < 1e-12);
         // three terms (the middle branch of the accumulation)
         convolution.apply_sum({&odd, &even, &odd}, {&in, &second, &second}, out);
-        const Field reference3 = direct(grid, odd_kernel, in) + direct(grid, even_kernel, second) +
-                                 direct(grid, odd_kernel, second);
+        const Field reference3 =
+            direct(grid, odd_kernel, in) + direct(grid, even_kernel, second) + direct(grid, odd_kernel, second);
         CHECK(relative_error(out, reference3) < 1e-12);
     }
 }

@@ -29,8 +29,8 @@ double point_psi(const double x[3], int i, int j, int k, int l) {
     const double n[3] = {x[0] / r, x[1] / r, x[2] / r};
     auto d = [](int a, int b) { return a == b ? 1.0 : 0.0; };
     const double deltas = d(i, j) * d(k, l) + d(i, k) * d(j, l) + d(i, l) * d(j, k);
-    const double mixed = d(i, j) * n[k] * n[l] + d(i, k) * n[j] * n[l] + d(i, l) * n[j] * n[k] +
-                         d(j, k) * n[i] * n[l] + d(j, l) * n[i] * n[k] + d(k, l) * n[i] * n[j];
+    const double mixed = d(i, j) * n[k] * n[l] + d(i, k) * n[j] * n[l] + d(i, l) * n[j] * n[k] + d(j, k) * n[i] * n[l] +
+                         d(j, l) * n[i] * n[k] + d(k, l) * n[i] * n[j];
     return (-deltas + 3.0 * mixed - 15.0 * n[i] * n[j] * n[k] * n[l]) / (r * r * r);
 }
 
@@ -115,7 +115,8 @@ TEST_CASE("cuboid potentials agree with Gauss quadrature of the point kernels") 
                             for (int c = 0; c < 6; ++c) {
                                 const double x[3] = {point[0] - hx * gauss_x[a], point[1] - hy * gauss_x[b],
                                                      point[2] - hz * gauss_x[c]};
-                                quadrature += gauss_w[a] * gauss_w[b] * gauss_w[c] * hx * hy * hz * point_psi(x, i, j, k, l);
+                                quadrature +=
+                                    gauss_w[a] * gauss_w[b] * gauss_w[c] * hx * hy * hz * point_psi(x, i, j, k, l);
                             }
                     INFO("Psi," << i << j << k << l);
                     CHECK(closed.psi_derivative(i, j, k, l) == Approx(quadrature).epsilon(1e-6).margin(1e-9));
@@ -153,8 +154,10 @@ TEST_CASE("infinite space: dilatation inside any cuboid and the far field of the
     const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
     for (int c = 0; c < 6; ++c) {
         const int i = pairs[c][0], j = pairs[c][1];
-        const double nucleus = two_mu * amplitude * ((i == j ? 1.0 : 0.0) / (r * r * r) - 3 * x[i] * x[j] / std::pow(r, 5));
-        CHECK(stress[static_cast<std::size_t>(c)] == Approx(nucleus).epsilon(2e-3).margin(1e-6 * two_mu * amplitude / (r * r * r)));
+        const double nucleus =
+            two_mu * amplitude * ((i == j ? 1.0 : 0.0) / (r * r * r) - 3 * x[i] * x[j] / std::pow(r, 5));
+        CHECK(stress[static_cast<std::size_t>(c)] ==
+              Approx(nucleus).epsilon(2e-3).margin(1e-6 * two_mu * amplitude / (r * r * r)));
     }
 }
 
@@ -167,9 +170,11 @@ TEST_CASE("infinite space: equilibrium of the stress of a shear eigenstrain outs
         for (int axis = 0; axis < 3; ++axis) {
             auto shifted = point;
             shifted[static_cast<std::size_t>(axis)] += step;
-            const auto plus = infinite_space_stress(shear, shifted[0], shifted[1], shifted[2], 0.5, 0.5, 0.3, youngs, nu);
+            const auto plus =
+                infinite_space_stress(shear, shifted[0], shifted[1], shifted[2], 0.5, 0.5, 0.3, youngs, nu);
             shifted[static_cast<std::size_t>(axis)] -= 2 * step;
-            const auto minus = infinite_space_stress(shear, shifted[0], shifted[1], shifted[2], 0.5, 0.5, 0.3, youngs, nu);
+            const auto minus =
+                infinite_space_stress(shear, shifted[0], shifted[1], shifted[2], 0.5, 0.5, 0.3, youngs, nu);
             for (int i = 0; i < 3; ++i)
                 divergence[i] += (plus[static_cast<std::size_t>(tensor_component(i, axis))] -
                                   minus[static_cast<std::size_t>(tensor_component(i, axis))]) /
@@ -180,7 +185,9 @@ TEST_CASE("infinite space: equilibrium of the stress of a shear eigenstrain outs
 }
 
 namespace {
-Grid small_grid(int n, double spacing) { return Grid{n, n, spacing, spacing, Boundary::non_periodic}; }
+Grid small_grid(int n, double spacing) {
+    return Grid{n, n, spacing, spacing, Boundary::non_periodic};
+}
 }  // namespace
 
 TEST_CASE("half-space engine equals the direct sum of cuboid and mirror fields") {
@@ -191,11 +198,16 @@ TEST_CASE("half-space engine equals the direct sum of cuboid and mirror fields")
     EigenstrainHalfSpace engine(grid, layers, dz, youngs, nu, gauss_patch_stress(0.5 * grid.dx, 0.5 * grid.dy, nu));
     TensorLayers eigenstrain = zero_tensor_layers(grid, layers);
     // a few cells with arbitrary tensors
-    struct Source { int i, j, k; SymmetricTensor e; };
+    struct Source {
+        int i, j, k;
+        SymmetricTensor e;
+    };
     const Source sources[] = {{2, 2, 0, {1e-3, -2e-3, 0.5e-3, 0.3e-3, -0.7e-3, 0.2e-3}},
                               {4, 1, 2, {-0.4e-3, 0.1e-3, 0.9e-3, -0.2e-3, 0.6e-3, -0.5e-3}}};
     for (const auto& s : sources)
-        for (int c = 0; c < 6; ++c) eigenstrain[static_cast<std::size_t>(c)][static_cast<std::size_t>(s.k)](s.i, s.j) = s.e[static_cast<std::size_t>(c)];
+        for (int c = 0; c < 6; ++c)
+            eigenstrain[static_cast<std::size_t>(c)][static_cast<std::size_t>(s.k)](s.i, s.j) =
+                s.e[static_cast<std::size_t>(c)];
     TensorLayers stress;
     Field surface_pressure;
     engine.apply(eigenstrain, stress, surface_pressure);
@@ -209,9 +221,11 @@ TEST_CASE("half-space engine equals the direct sum of cuboid and mirror fields")
                     const double x = (i - s.i) * grid.dx, y = (j - s.j) * grid.dy;
                     const auto part = image_pair_stress(s.e, x, y, (t + 0.5) * dz, (s.k + 0.5) * dz, 0.5 * grid.dx,
                                                         0.5 * grid.dy, 0.5 * dz, youngs, nu);
-                    for (int c = 0; c < 6; ++c) direct[static_cast<std::size_t>(c)] += part[static_cast<std::size_t>(c)];
-                    if (t == 0) traction += image_pair_surface_traction(s.e, x, y, (s.k + 0.5) * dz, 0.5 * grid.dx,
-                                                                        0.5 * grid.dy, 0.5 * dz, youngs, nu);
+                    for (int c = 0; c < 6; ++c)
+                        direct[static_cast<std::size_t>(c)] += part[static_cast<std::size_t>(c)];
+                    if (t == 0)
+                        traction += image_pair_surface_traction(s.e, x, y, (s.k + 0.5) * dz, 0.5 * grid.dx,
+                                                                0.5 * grid.dy, 0.5 * dz, youngs, nu);
                 }
                 for (int c = 0; c < 6; ++c) {
                     scale = std::max(scale, std::abs(direct[static_cast<std::size_t>(c)]));
@@ -249,7 +263,8 @@ TEST_CASE("half-space: laterally wide layer reproduces the 1D constrained soluti
             CHECK(stress[1][k](c, c) == Approx(-nu * youngs * e / (1 - nu * nu)).epsilon(0.01));
             CHECK(stress[2][k](c, c) == Approx(0.0).margin(0.005 * unit));
         } else {
-            for (int cc = 0; cc < 6; ++cc) CHECK(stress[static_cast<std::size_t>(cc)][k](c, c) == Approx(0.0).margin(0.005 * unit));
+            for (int cc = 0; cc < 6; ++cc)
+                CHECK(stress[static_cast<std::size_t>(cc)][k](c, c) == Approx(0.0).margin(0.005 * unit));
         }
         // outside the layer, at the centre column: no stress
         for (int cc = 0; cc < 6; ++cc) {
@@ -404,11 +419,14 @@ TEST_CASE("half-space: reciprocity of the residual stress between two cuboids") 
     SubsurfaceStress love(grid, depths, nu, false);
     const SymmetricTensor e1{1e-3, -0.4e-3, -0.6e-3, 0.5e-3, 0.8e-3, -0.3e-3};
     const SymmetricTensor e2{-0.2e-3, 0.9e-3, -0.7e-3, -0.6e-3, 0.4e-3, 0.7e-3};
-    struct Cell { int i, j, k; };
+    struct Cell {
+        int i, j, k;
+    };
     const Cell c1{14, 15, 1}, c2{17, 16, 3};
     auto stress_at = [&](const SymmetricTensor& e, Cell source, Cell target, bool with_boussinesq = true) {
         TensorLayers eigenstrain = zero_tensor_layers(grid, layers);
-        for (int c = 0; c < 6; ++c) eigenstrain[static_cast<std::size_t>(c)][source.k](source.i, source.j) = e[static_cast<std::size_t>(c)];
+        for (int c = 0; c < 6; ++c)
+            eigenstrain[static_cast<std::size_t>(c)][source.k](source.i, source.j) = e[static_cast<std::size_t>(c)];
         TensorLayers s;
         Field surface_pressure;
         if (with_boussinesq)
@@ -416,7 +434,8 @@ TEST_CASE("half-space: reciprocity of the residual stress between two cuboids") 
         else
             engine.apply(eigenstrain, s, surface_pressure);
         SymmetricTensor out{};
-        for (int c = 0; c < 6; ++c) out[static_cast<std::size_t>(c)] = s[static_cast<std::size_t>(c)][target.k](target.i, target.j);
+        for (int c = 0; c < 6; ++c)
+            out[static_cast<std::size_t>(c)] = s[static_cast<std::size_t>(c)][target.k](target.i, target.j);
         return out;
     };
     auto contract = [](const SymmetricTensor& e, const SymmetricTensor& s) {

@@ -67,7 +67,8 @@ TEST_CASE("FlashTemperature: local partition satisfies continuity by direct summ
         REQUIRE(result.converged);
         const Field q1 = phi * q, q2 = q - q1;
         const Field direct1 = body1.bulk_temperature + direct_sum(*flash.kernel(body1.heated, {}), q1);
-        const Field direct2 = body2.bulk_temperature + direct_sum(*flash.kernel(body2.heated, {}), (q2 * contact).eval());
+        const Field direct2 =
+            body2.bulk_temperature + direct_sum(*flash.kernel(body2.heated, {}), (q2 * contact).eval());
         double jump = 0.0;
         for (Eigen::Index k = 0; k < q.size(); ++k)
             if (contact.data()[k] > 0) jump = std::max(jump, std::abs(direct1.data()[k] - direct2.data()[k]));

@@ -31,16 +31,19 @@ TEST_CASE("Love's rectangle coefficient: centre value, far field, quadrature", "
     CHECK(cell_inverse_distance(300.0, 400.0, 1.0, 0.5) == Approx(2.0 / 500.0).epsilon(1e-5));
     // off-centre points against a fine quadrature (the integrand is smooth outside the cell)
     for (auto [x, y] : {std::pair{3.0, 0.4}, std::pair{-2.5, -3.0}, std::pair{0.0, -4.0}}) {
-        const double reference = quadrature([](double X, double Y) { return 1.0 / std::hypot(X, Y); }, x, y, 1.0, 0.7, 400);
+        const double reference =
+            quadrature([](double X, double Y) { return 1.0 / std::hypot(X, Y); }, x, y, 1.0, 0.7, 400);
         CHECK(cell_inverse_distance(x, y, 1.0, 0.7) == Approx(reference).epsilon(1e-5));
     }
     // even in x and y
-    CHECK(cell_inverse_distance(-3.0, 2.0, 1.0, 0.7) == Approx(cell_inverse_distance(3.0, -2.0, 1.0, 0.7)).epsilon(1e-15));
+    CHECK(cell_inverse_distance(-3.0, 2.0, 1.0, 0.7) ==
+          Approx(cell_inverse_distance(3.0, -2.0, 1.0, 0.7)).epsilon(1e-15));
     // far along a negative axis (the ln form loses all digits here), against the quadrupole
     // expansion area [1 / rho + (a^2 (2x^2 - y^2) + b^2 (2y^2 - x^2)) / (6 rho^5)]
     {
         const double x = 0.0, y = -1e4, a = 0.5, b = 0.5, rho = 1e4;
-        const double expected = 1.0 / rho + (a * a * (2 * x * x - y * y) + b * b * (2 * y * y - x * x)) / (6 * std::pow(rho, 5));
+        const double expected =
+            1.0 / rho + (a * a * (2 * x * x - y * y) + b * b * (2 * y * y - x * x)) / (6 * std::pow(rho, 5));
         CHECK(cell_inverse_distance(x, y, a, b) == Approx(expected).epsilon(1e-11));
     }
 }

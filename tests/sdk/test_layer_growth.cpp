@@ -55,7 +55,7 @@ TEST_CASE("layer growth: Paper E smooth case, 0.79 nm per cycle") {
     const double t_gr = growth_time(0.014, 2.0 * b, 0.3);
     CHECK(t_gr == Approx(0.04649).epsilon(1e-3));
     const double x = regrowth_from_zero(k_100C, t_gr);
-    CHECK(x == Approx(0.79e-9).epsilon(1e-2));           // thesis: "1 nm approximately"
+    CHECK(x == Approx(0.79e-9).epsilon(1e-2));                           // thesis: "1 nm approximately"
     CHECK(strain_allowance(x, 100e-9) == Approx(0.0079).epsilon(1e-2));  // "1 percent"
 }
 

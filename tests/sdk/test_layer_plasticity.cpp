@@ -22,7 +22,9 @@ LayerProperties layer(double e, double yield, double slope = 0.0) {
     return l;
 }
 
-double trace(const StressTensor& s) { return s.xx + s.yy + s.zz; }
+double trace(const StressTensor& s) {
+    return s.xx + s.yy + s.zz;
+}
 
 }  // namespace
 
@@ -89,11 +91,12 @@ TEST_CASE("layer return: flow is isochoric, the return lands on the yield surfac
         CHECK(state.yield_stress == Approx(0.3e9 + 0.2 * state.hydrostatic_pressure).epsilon(1e-14));
         // equivalent plastic strain of the increment equals d_lambda
         const auto& e = state.plastic_strain;
-        const double eq = std::sqrt(2.0 / 3.0 *
-                                    (e.xx * e.xx + e.yy * e.yy + e.zz * e.zz + 2.0 * (e.xy * e.xy + e.xz * e.xz + e.yz * e.yz)));
+        const double eq = std::sqrt(
+            2.0 / 3.0 * (e.xx * e.xx + e.yy * e.yy + e.zz * e.zz + 2.0 * (e.xy * e.xy + e.xz * e.xz + e.yz * e.yz)));
         CHECK(eq == Approx(state.plastic_multiplier).epsilon(1e-12));
         // d_lambda = (q - sigma_y) / (3 G_l)
-        CHECK(state.plastic_multiplier == Approx((state.von_mises - state.yield_stress) / (3.0 * 40e9 / 2.6)).epsilon(1e-12));
+        CHECK(state.plastic_multiplier ==
+              Approx((state.von_mises - state.yield_stress) / (3.0 * 40e9 / 2.6)).epsilon(1e-12));
         CHECK(layer_indentation(state.plastic_strain_zz, 100e-9) == Approx(-state.plastic_strain_zz * 100e-9));
     }
 }

@@ -46,7 +46,9 @@ double gauss(const std::function<double(double)>& f, double lo, double hi, int p
 
 TEST_CASE("rectangle stress equals the quadrature of the point-force solutions", "[love_stress]") {
     const double a = 0.7, b = 0.4;
-    struct Point { double x, y, z; };
+    struct Point {
+        double x, y, z;
+    };
     for (const Point p : {Point{0.2, -0.1, 0.3}, Point{1.1, 0.6, 0.5}, Point{-0.5, 0.9, 1.2}}) {
         for (SurfaceLoad load : kLoads) {
             const StressTensor closed = patch_stress(load, p.x, p.y, p.z, a, b, kNu);
@@ -57,9 +59,8 @@ TEST_CASE("rectangle stress equals the quadrature of the point-force solutions",
                                                : cerruti_stress(p.x - xs, p.y - ys, p.z, kNu);
                     return t[c];
                 };
-                const double quad = gauss([&](double xs) { return gauss([&](double ys) { return point(xs, ys); },
-                                                                           -b, b, 16); },
-                                          -a, a, 16);
+                const double quad = gauss(
+                    [&](double xs) { return gauss([&](double ys) { return point(xs, ys); }, -b, b, 16); }, -a, a, 16);
                 INFO("load " << int(load) << " component " << to_string(StressComponent(c)) << " at (" << p.x << ", "
                              << p.y << ", " << p.z << ")");
                 CHECK(closed[c] == Approx(quad).margin(1e-9));
@@ -74,8 +75,8 @@ TEST_CASE("far from the patch the stress is that of a point force", "[love_stres
         for (double distance : {40.0, 80.0}) {
             const double x = 0.6 * distance, y = -0.5 * distance, z = 0.6 * distance;
             const StressTensor patch = patch_stress(load, x, y, z, a, b, kNu);
-            StressTensor point = load == SurfaceLoad::pressure ? boussinesq_stress(x, y, z, kNu)
-                                                               : cerruti_stress(x, y, z, kNu);
+            StressTensor point =
+                load == SurfaceLoad::pressure ? boussinesq_stress(x, y, z, kNu) : cerruti_stress(x, y, z, kNu);
             const double scale = max_abs(point) * area;
             for (int c = 0; c < kStressComponents; ++c) {
                 INFO("component " << to_string(StressComponent(c)) << " distance " << distance);
@@ -113,7 +114,9 @@ TEST_CASE("the rectangle stress field is in equilibrium", "[love_stress]") {
     const double a = 0.8, b = 0.5, h = 1e-4;
     for (SurfaceLoad load : kLoads) {
         for (auto [x, y, z] : {std::tuple{0.3, 0.2, 0.4}, std::tuple{-1.0, 0.7, 0.9}, std::tuple{0.1, -1.3, 0.2}}) {
-            auto s = [&](double dx, double dy, double dz) { return patch_stress(load, x + dx, y + dy, z + dz, a, b, kNu); };
+            auto s = [&](double dx, double dy, double dz) {
+                return patch_stress(load, x + dx, y + dy, z + dz, a, b, kNu);
+            };
             auto d = [&](int axis, auto component) {
                 const double e[3] = {axis == 0 ? h : 0.0, axis == 1 ? h : 0.0, axis == 2 ? h : 0.0};
                 return (component(s(e[0], e[1], e[2])) - component(s(-e[0], -e[1], -e[2]))) / (2 * h);
@@ -178,8 +181,8 @@ TEST_CASE("stress invariants", "[love_stress]") {
     CHECK(q[0] + q[1] + q[2] == Approx(-0.5));
     // invariant J2 from the principal values equals the one from the components
     const double j2_components = von_mises_stress(general) * von_mises_stress(general) / 3.0;
-    const double j2_principal = ((q[0] - q[1]) * (q[0] - q[1]) + (q[1] - q[2]) * (q[1] - q[2]) +
-                                 (q[2] - q[0]) * (q[2] - q[0])) / 6.0;
+    const double j2_principal =
+        ((q[0] - q[1]) * (q[0] - q[1]) + (q[1] - q[2]) * (q[1] - q[2]) + (q[2] - q[0]) * (q[2] - q[0])) / 6.0;
     CHECK(j2_principal == Approx(j2_components));
     CHECK(q[0] >= q[1]);
     CHECK(q[1] >= q[2]);

@@ -12,8 +12,8 @@
 #include <functional>
 #include <numbers>
 
-#include "tribosim/numerics/moving_heat_source.hpp"
 #include "reference_quadrature.hpp"
+#include "tribosim/numerics/moving_heat_source.hpp"
 
 using namespace tribosim;
 using namespace tribosim::numerics;
@@ -143,9 +143,8 @@ TEST_CASE("Stationary steady coefficients equal the closed-form integral of 1/(2
     for (int di = -8; di <= 8; ++di)
         for (int dj = -5; dj <= 5; ++dj) {
             const double X = di * grid.dx, Y = dj * grid.dy;  // target - source
-            const double exact =
-                stationary_rectangle(-X - 0.5 * grid.dx, -X + 0.5 * grid.dx, -Y - 0.5 * grid.dy, -Y + 0.5 * grid.dy,
-                                     body.conductivity);
+            const double exact = stationary_rectangle(-X - 0.5 * grid.dx, -X + 0.5 * grid.dx, -Y - 0.5 * grid.dy,
+                                                      -Y + 0.5 * grid.dy, body.conductivity);
             worst = std::max(worst, std::abs(kernel.coefficient(di, dj) - exact) / kernel.self_coefficient());
         }
     INFO("largest error relative to the self coefficient " << worst);
@@ -184,7 +183,8 @@ TEST_CASE("Transient coefficients match a brute-force integral over cell and tim
         for (auto [di, dj] : {std::pair{1, 0}, {-1, 1}, {2, 2}, {3, -1}}) {
             const double reference = brute_force_transient(di * h, dj * h, h, h, body);
             INFO("speed " << speed << " Fo " << fourier << " offset " << di << "," << dj);
-            CHECK(kernel.coefficient(di, dj) == Approx(reference).epsilon(1e-6).margin(1e-9 * kernel.self_coefficient()));
+            CHECK(kernel.coefficient(di, dj) ==
+                  Approx(reference).epsilon(1e-6).margin(1e-9 * kernel.self_coefficient()));
         }
     }
 }
@@ -225,8 +225,8 @@ TEST_CASE("Strong convection (cell Peclet 1000) stays finite, positive and upwin
             REQUIRE(value >= 0.0);
         }
     CHECK(kernel.coefficient(-3, 0) < 1e-12 * kernel.self_coefficient());
-    const double polar = moving_rectangle_polar(-5.5 * h, -4.5 * h, -0.5 * h, 0.5 * h, body.speed, body.conductivity,
-                                                body.diffusivity);
+    const double polar =
+        moving_rectangle_polar(-5.5 * h, -4.5 * h, -0.5 * h, 0.5 * h, body.speed, body.conductivity, body.diffusivity);
     CHECK(kernel.coefficient(5, 0) == Approx(polar).epsilon(1e-6));
 }
 
@@ -274,9 +274,9 @@ TEST_CASE("Periodic directions sum the images of all periods", "[moving_heat_sou
                 const int reach = static_cast<int>(std::ceil(12.0 * periods + 2.0 + body.speed * time / (grid.nx * h)));
                 for (int mx = -reach; mx <= reach; ++mx)
                     for (int my = -3 * reach; my <= 3 * reach; ++my)
-                        images += rectangle_surface_temperature((di + mx * grid.nx) * grid.dx,
-                                                                (dj + my * grid.ny) * grid.dy, 0.5 * grid.dx,
-                                                                0.5 * grid.dy, body, 1e-11);
+                        images +=
+                            rectangle_surface_temperature((di + mx * grid.nx) * grid.dx, (dj + my * grid.ny) * grid.dy,
+                                                          0.5 * grid.dx, 0.5 * grid.dy, body, 1e-11);
                 INFO("periods " << periods << " offset " << di << "," << dj);
                 CHECK(kernel.coefficient(di, dj) == Approx(images).epsilon(1e-7));
             }

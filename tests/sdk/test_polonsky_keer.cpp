@@ -69,7 +69,9 @@ void check_solution(const PolonskyKeerSolver& solver, const Field& separation, c
     if (result.converged) CHECK(worst_penetration <= 1e-6 * scale);
 }
 
-double observed_order(double coarse_error, double fine_error) { return std::log2(std::abs(coarse_error / fine_error)); }
+double observed_order(double coarse_error, double fine_error) {
+    return std::log2(std::abs(coarse_error / fine_error));
+}
 
 }  // namespace
 
@@ -112,7 +114,8 @@ TEST_CASE("Hertz point contact: p0, a and approach converge at second order", "[
         const double p_centre = reference.p0 * std::sqrt(1.0 - r * r / (reference.a * reference.a));
         p0_error.push_back(pressure.maxCoeff() / p_centre - 1.0);
         approach_error.push_back(result.approach / reference.approach - 1.0);
-        radius_error.push_back(std::sqrt(result.contact_points * grid.cell_area() / std::numbers::pi) / reference.a - 1.0);
+        radius_error.push_back(std::sqrt(result.contact_points * grid.cell_area() / std::numbers::pi) / reference.a -
+                               1.0);
         // symmetric problem, symmetric answer
         CHECK((pressure - pressure.colwise().reverse().eval()).abs().maxCoeff() < 1e-9 * pressure.maxCoeff());
         CHECK((pressure - pressure.transpose()).abs().maxCoeff() < 1e-9 * pressure.maxCoeff());
@@ -149,7 +152,8 @@ TEST_CASE("Approach control reproduces the Hertz load", "[polonsky_keer][hertz]"
     CHECK(pressure.maxCoeff() == 0.0);
 }
 
-TEST_CASE("Hertz line contact on a short periodic strip: thesis case R = 8 mm, p0 = 1.01 GPa", "[polonsky_keer][hertz_line]") {
+TEST_CASE("Hertz line contact on a short periodic strip: thesis case R = 8 mm, p0 = 1.01 GPa",
+          "[polonsky_keer][hertz_line]") {
     // Paper C: steel cylinder R = 8 mm on a steel flat, p0 = 1.01 GPa, b = 0.14 mm.
     const double radius = 8e-3, p0 = 1.01e9;
     const double modulus = steel_pair.composite_modulus();
@@ -226,8 +230,8 @@ TEST_CASE("Westergaard periodic sinusoid: partial and full contact", "[polonsky_
     ContactSettings settings;
     settings.tolerance = 1e-13;
     settings.preconditioned = GENERATE(false, true);
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    settings.direction_update =
+        GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
 
     SECTION("partial contact, a = lambda / 4") {
@@ -243,7 +247,10 @@ TEST_CASE("Westergaard periodic sinusoid: partial and full contact", "[polonsky_
             const double x = grid.x(i);
             const double s2 = std::pow(std::sin(std::numbers::pi * a / wavelength), 2);
             const double sx2 = std::pow(std::sin(std::numbers::pi * x / wavelength), 2);
-            const double expected = std::abs(x) < a ? 2.0 * mean_pressure * std::cos(std::numbers::pi * x / wavelength) / s2 * std::sqrt(s2 - sx2) : 0.0;
+            const double expected =
+                std::abs(x) < a
+                    ? 2.0 * mean_pressure * std::cos(std::numbers::pi * x / wavelength) / s2 * std::sqrt(s2 - sx2)
+                    : 0.0;
             worst = std::max(worst, std::abs(pressure(i, 1) - expected));
         }
         CHECK(pressure.maxCoeff() == Approx(2.0 * std::sqrt(mean_pressure * p_star)).epsilon(2e-3));
@@ -265,7 +272,8 @@ TEST_CASE("Westergaard periodic sinusoid: partial and full contact", "[polonsky_
     }
 }
 
-TEST_CASE("Hardness cap: p <= H, load balanced, plastic depression, too high a load is an error", "[polonsky_keer][hardness]") {
+TEST_CASE("Hardness cap: p <= H, load balanced, plastic depression, too high a load is an error",
+          "[polonsky_keer][hardness]") {
     const double radius = 0.01, load = 10.0;
     const Hertz reference = hertz_point(load, radius, steel_pair.composite_modulus());
     const Grid grid = square_grid(64, 3.0 * reference.a, Boundary::non_periodic);
@@ -284,7 +292,9 @@ TEST_CASE("Hardness cap: p <= H, load balanced, plastic depression, too high a l
     Field plastic;
     solver.surface_fields(h, pressure, nullptr, nullptr, &plastic);
     CHECK(plastic.maxCoeff() > 0.0);
-    CHECK(((plastic > 0.0) == (pressure >= settings.hardness)).count() + ((plastic == 0.0) && (pressure >= settings.hardness)).count() >= grid.size());
+    CHECK(((plastic > 0.0) == (pressure >= settings.hardness)).count() +
+              ((plastic == 0.0) && (pressure >= settings.hardness)).count() >=
+          grid.size());
     // the depression is largest at the apex
     CHECK(plastic(grid.nx / 2, grid.ny / 2) == Approx(plastic.maxCoeff()).epsilon(1e-6));
     // more load than H x area cannot be carried
@@ -341,8 +351,8 @@ TEST_CASE("Stability: a load so small that one node carries it", "[polonsky_keer
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.preconditioned = GENERATE(false, true);  // every iteration must survive
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    settings.direction_update =
+        GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 1e-9;
     settings.tolerance = 1e-12;
@@ -363,8 +373,8 @@ TEST_CASE("Stability: spiky surface with slopes above 1", "[polonsky_keer][stabi
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.preconditioned = GENERATE(false, true);  // every iteration must survive
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    settings.direction_update =
+        GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 500e6 * grid.area();
     settings.tolerance = 1e-10;
@@ -381,8 +391,8 @@ TEST_CASE("Stability: moduli contrast 1:1000 with mu = 0.4 coupling", "[polonsky
     PolonskyKeerSolver solver(grid, contrast);
     ContactSettings settings;
     settings.preconditioned = GENERATE(false, true);  // every iteration must survive
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    settings.direction_update =
+        GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 5e6 * grid.area();
     settings.tolerance = 1e-10;
@@ -395,7 +405,8 @@ TEST_CASE("Stability: moduli contrast 1:1000 with mu = 0.4 coupling", "[polonsky
     check_solution(solver, h, pressure, result, settings);
 }
 
-TEST_CASE("Tangential coupling shifts a Hertz pressure forwards on the softer body, antisymmetric in beta", "[polonsky_keer][shear]") {
+TEST_CASE("Tangential coupling shifts a Hertz pressure forwards on the softer body, antisymmetric in beta",
+          "[polonsky_keer][shear]") {
     const double radius = 0.01, load = 1.0;
     const ElasticPair hard_on_soft{400e9, 0.3, 70e9, 0.33};
     const ElasticPair soft_on_hard{70e9, 0.33, 400e9, 0.3};
@@ -406,10 +417,10 @@ TEST_CASE("Tangential coupling shifts a Hertz pressure forwards on the softer bo
     auto centroid = [&](const ElasticPair& pair, double mu) {
         PolonskyKeerSolver solver(grid, pair);
         ContactSettings settings;
-    settings.preconditioned = GENERATE(false, true);  // every iteration must survive
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
-    CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
+        settings.preconditioned = GENERATE(false, true);  // every iteration must survive
+        settings.direction_update =
+            GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
+        CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
         settings.load = load;
         settings.tolerance = 1e-12;
         settings.friction_coefficient = mu;
@@ -435,8 +446,8 @@ TEST_CASE("Stability: hardness cap active on most of the contact", "[polonsky_ke
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings = capped_settings(grid, 2e9, 0.6);
     settings.preconditioned = GENERATE(false, true);  // every iteration must survive
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    settings.direction_update =
+        GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     Field pressure;
     const ContactResult result = solver.solve(h, settings, pressure);
@@ -445,7 +456,8 @@ TEST_CASE("Stability: hardness cap active on most of the contact", "[polonsky_ke
     CHECK(result.capped_points > result.contact_points / 2);
 }
 
-TEST_CASE("Stability: a warm start whose pressure collapses under the cap falls back to the cold start", "[polonsky_keer][stability]") {
+TEST_CASE("Stability: a warm start whose pressure collapses under the cap falls back to the cold start",
+          "[polonsky_keer][stability]") {
     // 56 % of the domain capped; a scattered start (half the nodes at H, three free nodes)
     // once took every pressure to zero in one step and was reported converged with zero load
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
@@ -458,7 +470,8 @@ TEST_CASE("Stability: a warm start whose pressure collapses under the cap falls 
     std::mt19937 generator(1);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
     Field start = grid.zeros();
-    for (Eigen::Index c = 0; c < start.size(); ++c) start.data()[c] = uniform(generator) < 0.5 ? settings.hardness : 0.0;
+    for (Eigen::Index c = 0; c < start.size(); ++c)
+        start.data()[c] = uniform(generator) < 0.5 ? settings.hardness : 0.0;
     for (int k = 0; k < 3; ++k) start.data()[(k * 7919) % start.size()] = 0.5 * settings.hardness;
     settings.warm_start = true;
     const ContactResult result = solver.solve(h, settings, start);
@@ -497,8 +510,8 @@ TEST_CASE("Stability: a tolerance that cannot be met is reported as non-converge
     PolonskyKeerSolver solver(grid, steel_pair);
     ContactSettings settings;
     settings.preconditioned = GENERATE(false, true);  // every iteration must survive
-    settings.direction_update = GENERATE(ContactSettings::DirectionUpdate::restart,
-                                         ContactSettings::DirectionUpdate::polak_ribiere);
+    settings.direction_update =
+        GENERATE(ContactSettings::DirectionUpdate::restart, ContactSettings::DirectionUpdate::polak_ribiere);
     CAPTURE(settings.preconditioned, settings.direction_update == ContactSettings::DirectionUpdate::polak_ribiere);
     settings.load = 200e6 * grid.area();
     Field pressure;
@@ -517,8 +530,10 @@ TEST_CASE("Stability: a tolerance that cannot be met is reported as non-converge
         settings.max_iterations = 300;
         const ContactResult result = solver.solve(h, settings, pressure);
         check_solution(solver, h, pressure, result, settings);
-        if (result.converged) CHECK(result.residual == 0.0);
-        else CHECK(result.iterations == settings.max_iterations);
+        if (result.converged)
+            CHECK(result.residual == 0.0);
+        else
+            CHECK(result.iterations == settings.max_iterations);
     }
 }
 
@@ -545,7 +560,8 @@ TEST_CASE("Invalid input is rejected", "[polonsky_keer]") {
 // against the Polonsky-Keer restart. Same fixed point, so the same solution. Measured here at
 // tolerance 1e-10: 84 vs 120 iterations plain, 78 vs 108 capped, 30 vs 31 preconditioned.
 
-TEST_CASE("Polak-Ribiere direction update: the restarted iteration's solutions in fewer iterations", "[polonsky_keer][polak_ribiere]") {
+TEST_CASE("Polak-Ribiere direction update: the restarted iteration's solutions in fewer iterations",
+          "[polonsky_keer][polak_ribiere]") {
     Grid grid = square_grid(256, 256e-6, Boundary::non_periodic);
     const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
@@ -584,7 +600,8 @@ TEST_CASE("Polak-Ribiere direction update: the restarted iteration's solutions i
 // ---------------------------------------------------------------------------------------------
 // Preconditioned conjugate gradient (M = E* |k| / 2): the same solutions in fewer iterations.
 
-TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, in far fewer iterations", "[polonsky_keer][preconditioned]") {
+TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, in far fewer iterations",
+          "[polonsky_keer][preconditioned]") {
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
     const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);
@@ -612,7 +629,8 @@ TEST_CASE("Preconditioned: same rough-surface solution as the plain iteration, i
     CHECK(warm.iterations < result.iterations);
 }
 
-TEST_CASE("Preconditioned under a hardness cap: the plain iteration's capped set in fewer iterations", "[polonsky_keer][preconditioned]") {
+TEST_CASE("Preconditioned under a hardness cap: the plain iteration's capped set in fewer iterations",
+          "[polonsky_keer][preconditioned]") {
     Grid grid = square_grid(128, 128e-6, Boundary::non_periodic);
     const Field h = benchmark_separation(grid);
     PolonskyKeerSolver solver(grid, steel_pair);

@@ -20,8 +20,8 @@ TEST_CASE("The fused solver converges to the textbook Polonsky-Keer pressure", "
     const int n = GENERATE(32, 64);
     const bool capped = GENERATE(false, true);
     const bool preconditioned = GENERATE(false, true);
-    const auto update = GENERATE(ContactSettings::DirectionUpdate::polak_ribiere,
-                                 ContactSettings::DirectionUpdate::restart);
+    const auto update =
+        GENERATE(ContactSettings::DirectionUpdate::polak_ribiere, ContactSettings::DirectionUpdate::restart);
     CAPTURE(n, capped, preconditioned, update == ContactSettings::DirectionUpdate::polak_ribiere);
     Grid grid;
     grid.nx = grid.ny = n;
@@ -50,8 +50,8 @@ TEST_CASE("The fused solver converges to the textbook Polonsky-Keer pressure", "
     const KernelSpectrum inverse = boussinesq_inverse(solver.convolution(), solver.composite_modulus());
     if (preconditioned) textbook.preconditioner = &inverse;
     Field reference = grid.zeros();
-    const auto expected = reference_polonsky_keer(solver.convolution(), solver.normal_kernel(), separation, textbook,
-                                                  reference);
+    const auto expected =
+        reference_polonsky_keer(solver.convolution(), solver.normal_kernel(), separation, textbook, reference);
     CAPTURE(result.iterations, expected.iterations, result.capped_points);
     REQUIRE(expected.converged);
     if (capped) CHECK(result.capped_points > result.contact_points / 2);

@@ -103,8 +103,8 @@ TEST_CASE("friction moves the maximum von Mises stress towards the surface", "[s
     CHECK(std::abs(x0) < 0.05 * kA);
     CHECK(vm2 > vm0);
     CHECK(z2 < z0);
-    CHECK(z2 > 0.0);     // mu = 0.2: still below the surface
+    CHECK(z2 > 0.0);  // mu = 0.2: still below the surface
     CHECK(vm4 > vm2);
-    CHECK(z4 == 0.0);    // mu = 0.4: at the surface
-    CHECK(x4 < 0.0);     // behind the centre, where the traction adds tension to sigma_xx
+    CHECK(z4 == 0.0);  // mu = 0.4: at the surface
+    CHECK(x4 < 0.0);   // behind the centre, where the traction adds tension to sigma_xx
 }

@@ -20,8 +20,8 @@ using namespace tribosim::numerics;
 namespace {
 
 constexpr double kNu = 0.3;
-constexpr double kP0 = 1.0e9;    // Pa
-constexpr double kA = 1.0e-4;    // m, contact radius or semi-width
+constexpr double kP0 = 1.0e9;  // Pa
+constexpr double kA = 1.0e-4;  // m, contact radius or semi-width
 
 // Cell-centre samples of p0 sqrt(1 - r^2/a^2) (point) or p0 sqrt(1 - x^2/b^2) (line).
 Field hertz_pressure(const Grid& grid, bool line) {
@@ -35,7 +35,9 @@ Field hertz_pressure(const Grid& grid, bool line) {
 }
 
 // Johnson (1985) eq. 3.45, on the axis of a Hertz point contact.
-struct AxisStress { double sigma_r, sigma_z; };
+struct AxisStress {
+    double sigma_r, sigma_z;
+};
 AxisStress hertz_point_axis(double z) {
     const double zeta = z / kA;
     const double sigma_z = -kP0 / (1.0 + zeta * zeta);
@@ -63,7 +65,9 @@ StressTensor direct_sum(const StressInfluence& pressure_influence, const StressI
 }
 
 // Errors of the axis profile at z/a = 0.1 .. 2.0 relative to p0.
-struct ProfileError { double sigma_z, sigma_r, tau1; };
+struct ProfileError {
+    double sigma_z, sigma_r, tau1;
+};
 ProfileError point_axis_error(int n) {
     const Grid grid{n, n, 2.2 * kA / n, 2.2 * kA / n, Boundary::non_periodic};
     const Field p = hertz_pressure(grid, false);
@@ -76,7 +80,8 @@ ProfileError point_axis_error(int n) {
         const AxisStress ref = hertz_point_axis(z);
         e.sigma_z = std::max(e.sigma_z, std::abs(s.zz - ref.sigma_z) / kP0);
         e.sigma_r = std::max(e.sigma_r, std::abs(s.xx - ref.sigma_r) / kP0);
-        e.tau1 = std::max(e.tau1, std::abs(principal_shear_stress(s) - 0.5 * std::abs(ref.sigma_z - ref.sigma_r)) / kP0);
+        e.tau1 =
+            std::max(e.tau1, std::abs(principal_shear_stress(s) - 0.5 * std::abs(ref.sigma_z - ref.sigma_r)) / kP0);
     }
     return e;
 }
@@ -85,10 +90,11 @@ ProfileError point_axis_error(int n) {
 
 TEST_CASE("Hertz point contact: axis profile of sigma_z, sigma_r, tau1 (Johnson eq. 3.45)", "[subsurface][hertz]") {
     const ProfileError coarse = point_axis_error(33), medium = point_axis_error(65), fine = point_axis_error(129);
-    std::printf("Hertz point axis, max error / p0 for z/a = 0.1..2 (N = 33, 65, 129):\n"
-                "  sigma_z %.2e %.2e %.2e\n  sigma_r %.2e %.2e %.2e\n  tau1    %.2e %.2e %.2e\n",
-                coarse.sigma_z, medium.sigma_z, fine.sigma_z, coarse.sigma_r, medium.sigma_r, fine.sigma_r,
-                coarse.tau1, medium.tau1, fine.tau1);
+    std::printf(
+        "Hertz point axis, max error / p0 for z/a = 0.1..2 (N = 33, 65, 129):\n"
+        "  sigma_z %.2e %.2e %.2e\n  sigma_r %.2e %.2e %.2e\n  tau1    %.2e %.2e %.2e\n",
+        coarse.sigma_z, medium.sigma_z, fine.sigma_z, coarse.sigma_r, medium.sigma_r, fine.sigma_r, coarse.tau1,
+        medium.tau1, fine.tau1);
     // measured: 2.7e-5, 1.8e-5, 1.2e-5 at N = 129
     CHECK(fine.sigma_z < 1e-4);
     CHECK(fine.sigma_r < 1e-4);
@@ -167,8 +173,10 @@ TEST_CASE("Hertz line contact on a short periodic strip: McEwen profile, max tau
         const double tau = 0.5 * std::abs(s.xx - s.zz);
         if (tau > best) best = tau, depth = z;
     }
-    std::printf("Hertz line (N = %d, 4 cells along y): max error / p0 sigma_x %.2e sigma_y %.2e sigma_z %.2e; "
-                "max tau1 = %.4f p0 at z = %.3f b\n", n, err_x, err_y, err_z, best / kP0, depth / kA);
+    std::printf(
+        "Hertz line (N = %d, 4 cells along y): max error / p0 sigma_x %.2e sigma_y %.2e sigma_z %.2e; "
+        "max tau1 = %.4f p0 at z = %.3f b\n",
+        n, err_x, err_y, err_z, best / kP0, depth / kA);
     // measured: 1.0e-4, 2.6e-4, 3.0e-4
     CHECK(err_x < 1e-3);
     CHECK(err_y < 1e-3);

@@ -39,6 +39,7 @@ TEST_CASE("statistics numerics on fields with known statistics") {
     REQUIRE(stats.rms_slope_x == Approx(amplitude * k / std::sqrt(2.0) * std::sin(k * dx) / (k * dx)).epsilon(1e-12));
     REQUIRE(stats.rms_slope_y == Approx(0.0).margin(1e-15));
     // linear interpolation between lags of a cosine: error below dx^2 k / 8 relative ~ 1e-2
-    REQUIRE(stats.correlation_length_x == Approx(length * std::acos(std::exp(-1.0)) / (2 * std::numbers::pi)).epsilon(0.01));
+    REQUIRE(stats.correlation_length_x ==
+            Approx(length * std::acos(std::exp(-1.0)) / (2 * std::numbers::pi)).epsilon(0.01));
     REQUIRE(std::isnan(stats.correlation_length_y));  // a constant along y never decorrelates
 }

@@ -19,8 +19,10 @@ void balance_under_cap(Field& pressure, double pressure_sum, double H) {
         long capped = 0;
         double free_sum = 0.0;
         for (Eigen::Index c = 0; c < pressure.size(); ++c) {
-            if (pressure.data()[c] >= H) ++capped;
-            else free_sum += pressure.data()[c];
+            if (pressure.data()[c] >= H)
+                ++capped;
+            else
+                free_sum += pressure.data()[c];
         }
         const double room = pressure_sum - H * static_cast<double>(capped);
         if (!(room > 0.0 && free_sum > 0.0)) {
@@ -54,8 +56,10 @@ ReferenceContactResult reference_polonsky_keer(Convolution& convolution, const K
     Field displacement(separation.rows(), separation.cols()), gap = displacement, response = displacement;
     Field direction = Field::Zero(separation.rows(), separation.cols());
     Field previous = displacement, preconditioned = displacement;
-    if (settings.warm_start && pressure.sum() > 0.0) pressure *= pressure_sum / pressure.sum();
-    else pressure.setConstant(pressure_sum / static_cast<double>(n));
+    if (settings.warm_start && pressure.sum() > 0.0)
+        pressure *= pressure_sum / pressure.sum();
+    else
+        pressure.setConstant(pressure_sum / static_cast<double>(n));
     if (capped_possible) pressure = pressure.min(H);
     double* p = pressure.data();
     double* u = displacement.data();
@@ -121,7 +125,8 @@ ReferenceContactResult reference_polonsky_keer(Convolution& convolution, const K
         // re-enter with the gap step (B-14 ... B-17)
         previous = pressure;
         for (Eigen::Index c = 0; c < n; ++c)
-            if (previous.data()[c] > 0.0 && previous.data()[c] < H) p[c] = std::min(H, std::max(0.0, p[c] - tau * t[c]));
+            if (previous.data()[c] > 0.0 && previous.data()[c] < H)
+                p[c] = std::min(H, std::max(0.0, p[c] - tau * t[c]));
         long entered = 0;
         for (Eigen::Index c = 0; c < n; ++c)
             if (p[c] == 0.0 && g[c] < 0.0) {
@@ -143,8 +148,10 @@ ReferenceContactResult reference_polonsky_keer(Convolution& convolution, const K
         conjugate = entered == 0;
         // load balance (B-18, B-19); under the cap the free nodes carry what the capped ones
         // leave, and those the scaling takes to H are capped in turn
-        if (capped_possible) balance_under_cap(pressure, pressure_sum, H);
-        else pressure *= pressure_sum / pressure.sum();
+        if (capped_possible)
+            balance_under_cap(pressure, pressure_sum, H);
+        else
+            pressure *= pressure_sum / pressure.sum();
         // the stopping rule (B-20)
         const double change = (pressure - previous).abs().sum() / pressure_sum;
         if (!std::isfinite(change)) break;

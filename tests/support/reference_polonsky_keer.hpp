@@ -18,7 +18,7 @@
 namespace tribosim::testing {
 
 struct ReferenceContactSettings {
-    double pressure_sum = 0.0;  // sum of p over the cells: load / (dx dy)
+    double pressure_sum = 0.0;                                  // sum of p over the cells: load / (dx dy)
     double hardness = std::numeric_limits<double>::infinity();  // Pa, upper bound of p
     double tolerance = 1e-8;
     int max_iterations = 10000;

@@ -6,8 +6,7 @@
 
 namespace tribosim::testing {
 
-inline double simpson(const std::function<double(double)>& f, double a, double b, double tolerance,
-                      int depth = 50) {
+inline double simpson(const std::function<double(double)>& f, double a, double b, double tolerance, int depth = 50) {
     std::function<double(double, double, double, double, double, double, int, double)> recurse =
         [&](double lo, double hi, double f_lo, double f_mid, double f_hi, double whole, int level, double tol) {
             const double mid = 0.5 * (lo + hi);

@@ -41,7 +41,9 @@ std::string Options::text(const std::string& name, const std::string& fallback) 
     return it == values_.end() ? fallback : it->second;
 }
 
-bool Options::flag(const std::string& name) const { return values_.count(name) != 0; }
+bool Options::flag(const std::string& name) const {
+    return values_.count(name) != 0;
+}
 
 std::map<std::string, Entry>& registry() {
     static std::map<std::string, Entry> entries;

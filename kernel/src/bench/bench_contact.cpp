@@ -1,30 +1,30 @@
 // `tribosim bench contact --size N [--threads T] [--tolerance 1e-8] [--seed 1] [--wisdom PATH]
-// [--plan-seconds 30] [--preconditioned] [--restart] [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver on a reproducible Gaussian
-// rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal pressure,
-// steel on steel), against one bare FFT convolution of the same size made with the same plans,
-// and against the textbook Polonsky-Keer loop of tests/support on the same surface (plain_*; max |dp| / max p
-// between the two converged pressures in plain_max_pressure_difference). Times are wall clock
-// and, in the *_cpu_* fields, CPU time of the process (robust to other work on the machine).
+// [--plan-seconds 30] [--preconditioned] [--restart] [--coarse-to-fine] [--no-plain] --json`: the Polonsky-Keer solver
+// on a reproducible Gaussian rough surface (Rq 0.27 um, correlation length 20 um, 1 um pixels, 250 MPa nominal
+// pressure, steel on steel), against one bare FFT convolution of the same size made with the same plans, and against
+// the textbook Polonsky-Keer loop of tests/support on the same surface (plain_*; max |dp| / max p between the two
+// converged pressures in plain_max_pressure_difference). Times are wall clock and, in the *_cpu_* fields, CPU time of
+// the process (robust to other work on the machine).
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <ctime>
-#include <string>
+#include <filesystem>
 #include <mutex>
 #include <numbers>
-#include <complex>
-#include <cmath>
+#include <string>
 #include <vector>
 
 #include <fftw3.h>
 
 #include "bench.hpp"
+#include "reference_polonsky_keer.hpp"
 #include "tribosim/numerics/convolution.hpp"
 #include "tribosim/numerics/fftw_planner.hpp"
 #include "tribosim/numerics/polonsky_keer.hpp"
 #include "tribosim/numerics/random_surface.hpp"
-#include "reference_polonsky_keer.hpp"
 
 namespace {
 
@@ -122,9 +122,7 @@ public:
     }
 
     // the buffer and kernel, which are not the solver's memory
-    long long bytes() const {
-        return static_cast<long long>(complex_count_ * (sizeof(fftw_complex) + sizeof(double)));
-    }
+    long long bytes() const { return static_cast<long long>(complex_count_ * (sizeof(fftw_complex) + sizeof(double))); }
 
     std::vector<double> samples, cpu_samples, own_samples;
 
@@ -154,8 +152,8 @@ struct ColdSolve {
 
 // The cold solve from `pressure`, with the convolutions timed before and after it (median of
 // both) so that a busy machine affects both sides alike.
-ColdSolve cold_solve(PolonskyKeerSolver& solver, const Field& separation, const ContactSettings& settings,
-                     int threads, Field& pressure) {
+ColdSolve cold_solve(PolonskyKeerSolver& solver, const Field& separation, const ContactSettings& settings, int threads,
+                     Field& pressure) {
     ReferenceConvolution reference(solver.convolution(), threads);
     const int repeats = std::max(5, static_cast<int>(1e7 / solver.grid().size()));
     reference.time(pressure, solver, repeats);
@@ -318,25 +316,29 @@ int bench_contact(const tribosim::bench::Options& options) {
 
     std::printf(
         "{\"benchmark\": \"contact\", \"size\": %d, \"threads\": %d, \"tolerance\": %g, \"converged\": %s, "
-        "\"preconditioned_solver\": %s, \"direction_update\": \"%s\", \"iterations\": %d, \"residual\": %.3e, \"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
-        "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"fft_convolution_min_seconds\": %.6g, "
+        "\"preconditioned_solver\": %s, \"direction_update\": \"%s\", \"iterations\": %d, \"residual\": %.3e, "
+        "\"seconds\": %.6g, \"seconds_per_iteration\": %.6g, "
+        "\"convolutions_per_iteration\": %.4f, \"fft_convolution_seconds\": %.6g, \"fft_convolution_min_seconds\": "
+        "%.6g, "
         "\"overhead_ratio\": %.4f, \"solver_convolution_seconds\": %.6g, \"overhead_ratio_own\": %.4f, "
         "\"cpu_seconds\": %.6g, \"cpu_seconds_per_iteration\": %.6g, \"fft_convolution_cpu_seconds\": %.6g, "
         "\"overhead_ratio_cpu\": %.4f, "
-        "\"setup_seconds\": %.6g, \"peak_memory_bytes\": %lld, \"baseline_memory_bytes\": %lld, \"bytes_per_point\": %.1f, "
+        "\"setup_seconds\": %.6g, \"peak_memory_bytes\": %lld, \"baseline_memory_bytes\": %lld, \"bytes_per_point\": "
+        "%.1f, "
         "\"contact_fraction\": %.4f, \"warm_start_iterations\": %d, \"warm_start_seconds\": %.6g, "
         "\"warm_start_load_change\": 0.01, \"plain_iterations\": %d, \"plain_converged\": %s, "
-        "\"plain_seconds\": %.6g, \"plain_cpu_seconds\": %.6g, \"plain_convolutions\": %d, \"plain_max_pressure_difference\": %.3e, "
+        "\"plain_seconds\": %.6g, \"plain_cpu_seconds\": %.6g, \"plain_convolutions\": %d, "
+        "\"plain_max_pressure_difference\": %.3e, "
         "\"preconditioned_iterations\": %d, \"preconditioned_converged\": %s, \"preconditioned_convolutions\": %d, "
         "\"preconditioned_seconds\": %.6g, \"preconditioned_max_pressure_difference\": %.3e, "
         "\"preconditioned_warm_start_iterations\": %d, "
         "\"wisdom_loaded\": %s, \"wisdom_saved\": %s, \"coarse_to_fine\": %s}\n",
-        n, threads, tolerance, cold.converged ? "true" : "false", settings.preconditioned ? "true" : "false", restart ? "restart" : "polak_ribiere", cold.iterations, cold.residual, seconds,
-        seconds_per_iteration, convolutions_per_iteration, cold_run.fft_convolution_seconds,
-        cold_run.fft_convolution_min_seconds, overhead_ratio, cold_run.solver_convolution_seconds, overhead_ratio_own,
-        cold_run.cpu_seconds, cpu_seconds_per_iteration, cold_run.fft_convolution_cpu_seconds, overhead_ratio_cpu,
-        setup_seconds, peak_memory, baseline_memory,
-        static_cast<double>(peak_memory - baseline_memory - cold_run.reference_bytes) / grid.size(),
+        n, threads, tolerance, cold.converged ? "true" : "false", settings.preconditioned ? "true" : "false",
+        restart ? "restart" : "polak_ribiere", cold.iterations, cold.residual, seconds, seconds_per_iteration,
+        convolutions_per_iteration, cold_run.fft_convolution_seconds, cold_run.fft_convolution_min_seconds,
+        overhead_ratio, cold_run.solver_convolution_seconds, overhead_ratio_own, cold_run.cpu_seconds,
+        cpu_seconds_per_iteration, cold_run.fft_convolution_cpu_seconds, overhead_ratio_cpu, setup_seconds, peak_memory,
+        baseline_memory, static_cast<double>(peak_memory - baseline_memory - cold_run.reference_bytes) / grid.size(),
         static_cast<double>(cold.contact_points) / grid.size(), warm.iterations, warm_seconds,
         reference.plain.iterations, reference.plain.converged ? "true" : "false", reference.plain_seconds,
         reference.plain_cpu_seconds, reference.plain.convolutions, reference.plain_difference,

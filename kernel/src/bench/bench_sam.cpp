@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <string>
 #include <numbers>
+#include <string>
 
 #include "bench.hpp"
 #include "tribosim/numerics/convolution.hpp"

@@ -38,11 +38,12 @@ int bench_surfaces(const tribosim::bench::Options& options) {
         statistics = std::min(statistics, t2 - t1);
         resample = std::min(resample, t3 - t2);
     }
-    std::printf("{\"bench\": \"surfaces\", \"size\": %d, \"repeats\": %d, \"generate_s\": %.6g, \"statistics_s\": %.6g, "
-                "\"resample_2n_to_n_s\": %.6g, \"rq\": %.6g, \"ra\": %.6g, \"correlation_length_x\": %.6g, "
-                "\"peak_memory_bytes\": %lld}\n",
-                n, repeats, generate, statistics, resample, stats.rq, stats.ra, stats.correlation_length_x,
-                bench::peak_memory_bytes());
+    std::printf(
+        "{\"bench\": \"surfaces\", \"size\": %d, \"repeats\": %d, \"generate_s\": %.6g, \"statistics_s\": %.6g, "
+        "\"resample_2n_to_n_s\": %.6g, \"rq\": %.6g, \"ra\": %.6g, \"correlation_length_x\": %.6g, "
+        "\"peak_memory_bytes\": %lld}\n",
+        n, repeats, generate, statistics, resample, stats.rq, stats.ra, stats.correlation_length_x,
+        bench::peak_memory_bytes());
     return 0;
 }
 

@@ -165,7 +165,8 @@ int bench_thermal(const tribosim::bench::Options& options) {
     const Field contact = (source > 0.0).cast<double>();
     Field rise(n, n);
     convolution.apply(spectrum, source, rise);
-    const double convolution_seconds = median_seconds(std::max(repeats, 10), [&] { convolution.apply(spectrum, source, rise); });
+    const double convolution_seconds =
+        median_seconds(std::max(repeats, 10), [&] { convolution.apply(spectrum, source, rise); });
 
     // temperature solves (kernels cached after the first)
     FlashTemperature flash(grid);
@@ -188,8 +189,8 @@ int bench_thermal(const tribosim::bench::Options& options) {
     const int cold_iterations = local_result.iterations;
     const double cold_residual = local_result.residual;
     const double max_temperature = std::max(t1.maxCoeff(), t2.maxCoeff());
-    const double local_warm_seconds =
-        median_seconds(repeats, [&] { local_result = flash.solve(ball, plate, source, contact, local_options, t1, t2, phi); });
+    const double local_warm_seconds = median_seconds(
+        repeats, [&] { local_result = flash.solve(ball, plate, source, contact, local_options, t1, t2, phi); });
 
     const std::string accuracy = kernel_accuracy_json(h);
     const std::string grids = grid_accuracy_json(quadrature);

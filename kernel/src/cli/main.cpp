@@ -134,9 +134,9 @@ Arguments parse(int argc, char** argv) {
     for (int i = 2; i < argc; ++i)
         if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") args.help = true;
     if (command_usage(args.command).empty())
-        throw InputError(args.command, std::string("unknown command") +
-                                           suggestion(args.command, {"run", "validate", "plugins", "graph", "bench",
-                                                                     "new-plugin"}));
+        throw InputError(args.command,
+                         std::string("unknown command") +
+                             suggestion(args.command, {"run", "validate", "plugins", "graph", "bench", "new-plugin"}));
     if (args.help) return args;
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
@@ -144,9 +144,12 @@ Arguments parse(int argc, char** argv) {
             if (i + 1 >= argc) throw InputError(arg, "needs a value");
             return argv[++i];
         };
-        if (arg == "--out") args.job.out = value();
-        else if (arg == "--force") args.job.force = true;
-        else if (arg == "--set") args.job.overrides.push_back(parse_override(value()));
+        if (arg == "--out")
+            args.job.out = value();
+        else if (arg == "--force")
+            args.job.force = true;
+        else if (arg == "--set")
+            args.job.overrides.push_back(parse_override(value()));
         else if (arg == "--threads") {
             std::string text = value();
             try {
@@ -160,12 +163,18 @@ Arguments parse(int argc, char** argv) {
             if (args.job.log_level != "debug" && args.job.log_level != "info" && args.job.log_level != "warn" &&
                 args.job.log_level != "error")
                 throw InputError("--log-level", "must be debug, info, warn or error");
-        } else if (arg == "--quiet") args.job.quiet = true;
-        else if (arg == "--json") args.json_output = true;
-        else if (arg == "--markdown") args.markdown = true;
-        else if (arg == "--dir") args.dir = value();
-        else if (arg.rfind("--", 0) == 0) throw InputError(arg, "unknown option");
-        else args.positional.push_back(arg);
+        } else if (arg == "--quiet")
+            args.job.quiet = true;
+        else if (arg == "--json")
+            args.json_output = true;
+        else if (arg == "--markdown")
+            args.markdown = true;
+        else if (arg == "--dir")
+            args.dir = value();
+        else if (arg.rfind("--", 0) == 0)
+            throw InputError(arg, "unknown option");
+        else
+            args.positional.push_back(arg);
     }
     return args;
 }
@@ -184,8 +193,8 @@ int list_plugins(PluginRegistry& registry, bool as_json) {
                 if (plugin->info->kind != kind) continue;
                 if (!header) std::cout << kind << ":\n";
                 header = true;
-                std::cout << "  " << plugin->info->name << " " << plugin->info->version << " — " << plugin->info->summary
-                          << "\n";
+                std::cout << "  " << plugin->info->name << " " << plugin->info->version << " — "
+                          << plugin->info->summary << "\n";
             }
         }
         std::cout << "searched:";
@@ -199,9 +208,12 @@ int list_plugins(PluginRegistry& registry, bool as_json) {
 // `tribosim plugins [--json | --markdown] NAME`: one plugin.
 int describe_plugin(PluginRegistry& registry, const std::string& name, bool as_json, bool as_markdown) {
     auto plugin = registry.load(name);
-    if (as_markdown) std::cout << schema_markdown(plugin->info->schema());
-    else if (as_json) std::cout << plugin_json(*plugin).dump(2) << std::endl;
-    else std::cout << plugin_text(*plugin);
+    if (as_markdown)
+        std::cout << schema_markdown(plugin->info->schema());
+    else if (as_json)
+        std::cout << plugin_json(*plugin).dump(2) << std::endl;
+    else
+        std::cout << plugin_text(*plugin);
     return kExitOk;
 }
 
@@ -225,8 +237,7 @@ int run_bench(const std::vector<std::string>& rest) {
     bench::Options options(std::vector<std::string>(rest.begin() + 1, rest.end()));
     if (options.flag("help")) {
         std::cout << "usage: tribosim bench " << it->first << " [--OPTION VALUE ...] [--json]\n\n"
-                  << it->first << ": " << it->second.summary
-                  << "\nIts options are described in docs/performance.md.\n";
+                  << it->first << ": " << it->second.summary << "\nIts options are described in docs/performance.md.\n";
         return kExitOk;
     }
     return it->second.function(options);
@@ -236,8 +247,8 @@ int run_bench(const std::vector<std::string>& rest) {
 
 int main(int argc, char** argv) {
     try {
-        if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
-                          std::string(argv[1]) == "help")) {
+        if (argc >= 2 &&
+            (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help")) {
             // `tribosim help COMMAND` is `tribosim COMMAND --help`
             std::string usage = argc >= 3 ? command_usage(argv[2]) : "";
             std::cout << (usage.empty() ? kUsage : usage);

@@ -24,14 +24,14 @@ class Plugin;
 class ParameterSchema;
 
 struct PluginInfo {
-    int abi_version;                 // must equal kAbiVersion; checked first
-    std::size_t info_size;           // sizeof(PluginInfo) of the plugin's build
-    const char* kind;                // e.g. "contact"
-    const char* name;                // full name "contact.polonsky_keer"
-    const char* version;             // plugin version, "1.0.0"
-    const char* summary;             // one line: what it models
-    const ParameterSchema& (*schema)();        // self-described parameters
-    std::unique_ptr<Plugin> (*create)();       // factory
+    int abi_version;                      // must equal kAbiVersion; checked first
+    std::size_t info_size;                // sizeof(PluginInfo) of the plugin's build
+    const char* kind;                     // e.g. "contact"
+    const char* name;                     // full name "contact.polonsky_keer"
+    const char* version;                  // plugin version, "1.0.0"
+    const char* summary;                  // one line: what it models
+    const ParameterSchema& (*schema)();   // self-described parameters
+    std::unique_ptr<Plugin> (*create)();  // factory
 };
 
 // A class TRIBOSIM_PLUGIN can register: it derives from one kind interface of kinds.hpp, which
@@ -50,30 +50,30 @@ concept RegistrablePlugin = std::is_base_of_v<Plugin, T> && requires {
 // The entry functions have internal linkage on purpose: static locals of inline functions are
 // merged across every loaded library (STB_GNU_UNIQUE), which would make all plugins share one
 // PluginInfo. Keep plugin classes in an anonymous namespace for the same reason.
-#define TRIBOSIM_PLUGIN(Class, Name, Version, Summary)                                        \
-    static_assert(::tribosim::RegistrablePlugin<Class>,                                       \
+#define TRIBOSIM_PLUGIN(Class, Name, Version, Summary)                                                    \
+    static_assert(::tribosim::RegistrablePlugin<Class>,                                                   \
                   "TRIBOSIM_PLUGIN: " #Class " must derive from a kind interface of tribosim/kinds.hpp"); \
-    namespace {                                                                               \
-    namespace tribosim_plugin_entry {                                                         \
-    std::unique_ptr<::tribosim::Plugin> create_instance() {                                   \
-        return std::make_unique<Class>();                                                     \
-    }                                                                                         \
-    const ::tribosim::ParameterSchema& schema_instance() {                                   \
-        static const ::tribosim::ParameterSchema schema = Class::schema();                    \
-        return schema;                                                                        \
-    }                                                                                         \
-    const ::tribosim::PluginInfo* plugin_info() {                                             \
-        static const std::string full_name = std::string(Class::kind_name) + "." + Name;     \
-        static const ::tribosim::PluginInfo info{::tribosim::kAbiVersion,                     \
-                                                 sizeof(::tribosim::PluginInfo),              \
-                                                 Class::kind_name.data(),                     \
-                                                 full_name.c_str(),                           \
-                                                 Version,                                     \
-                                                 Summary,                                     \
-                                                 &schema_instance,                            \
-                                                 &create_instance};                           \
-        return &info;                                                                         \
-    }                                                                                         \
-    }                                                                                         \
-    }                                                                                         \
+    namespace {                                                                                           \
+    namespace tribosim_plugin_entry {                                                                     \
+    std::unique_ptr<::tribosim::Plugin> create_instance() {                                               \
+        return std::make_unique<Class>();                                                                 \
+    }                                                                                                     \
+    const ::tribosim::ParameterSchema& schema_instance() {                                                \
+        static const ::tribosim::ParameterSchema schema = Class::schema();                                \
+        return schema;                                                                                    \
+    }                                                                                                     \
+    const ::tribosim::PluginInfo* plugin_info() {                                                         \
+        static const std::string full_name = std::string(Class::kind_name) + "." + Name;                  \
+        static const ::tribosim::PluginInfo info{::tribosim::kAbiVersion,                                 \
+                                                 sizeof(::tribosim::PluginInfo),                          \
+                                                 Class::kind_name.data(),                                 \
+                                                 full_name.c_str(),                                       \
+                                                 Version,                                                 \
+                                                 Summary,                                                 \
+                                                 &schema_instance,                                        \
+                                                 &create_instance};                                       \
+        return &info;                                                                                     \
+    }                                                                                                     \
+    }                                                                                                     \
+    }                                                                                                     \
     BOOST_DLL_ALIAS(tribosim_plugin_entry::plugin_info, tribosim_plugin_info)

@@ -11,7 +11,8 @@ class InputError : public std::runtime_error {
 public:
     InputError(std::string where, const std::string& message)
         : std::runtime_error(where.empty() ? message : where + ": " + message),
-          where_(std::move(where)), message_(message) {}
+          where_(std::move(where)),
+          message_(message) {}
     const std::string& where() const { return where_; }
     const std::string& message() const { return message_; }
 
@@ -23,8 +24,7 @@ private:
 // A parameter of a plugin is wrong; the kernel prefixes the node's JSON path.
 class ParameterError : public InputError {
 public:
-    ParameterError(const std::string& parameter, const std::string& message)
-        : InputError(parameter, message) {}
+    ParameterError(const std::string& parameter, const std::string& message) : InputError(parameter, message) {}
 };
 
 // A problem of the scene found by a plugin (a material property it needs, a body it cannot
@@ -40,7 +40,9 @@ public:
 class ConvergenceError : public std::runtime_error {
 public:
     ConvergenceError(const std::string& message, int iterations, double residual)
-        : std::runtime_error(message), iterations_(iterations), residual_(residual) {}
+        : std::runtime_error(message),
+          iterations_(iterations),
+          residual_(residual) {}
     int iterations() const { return iterations_; }
     double residual() const { return residual_; }
 

@@ -46,8 +46,8 @@ struct NodeIo {
     // Value at the start of the current increment (no edge): what the previous increment left,
     // also when a coupled group runs this node again; the same inside and outside a group.
     std::vector<std::string> lagged_reads = {};
-    std::vector<std::string> writes = {};          // one producer per quantity
-    std::vector<std::string> adds = {};            // additive contributions: zeroed, then every adder adds
+    std::vector<std::string> writes = {};  // one producer per quantity
+    std::vector<std::string> adds = {};    // additive contributions: zeroed, then every adder adds
     // Cumulative quantities (wear depth, permanent depression): output(name) holds the value
     // before this node's contribution of the current increment; the node adds its increment
     // to it. The kernel keeps the value at the start of each coupled-group pass and restores
@@ -69,7 +69,7 @@ public:
     virtual const Scene& scene() const = 0;
 
     virtual bool has_field(const std::string& name) const = 0;
-    virtual const Field& field(const std::string& name) const = 0;   // throws if absent
+    virtual const Field& field(const std::string& name) const = 0;  // throws if absent
     // A field this node declared in writes/adds/accumulates; grid-shaped, zero on first use, kept
     // between increments (so a solver can warm start from its previous result). A field in
     // lagged_reads reads (field, has_field) as it was at the start of the increment.

@@ -13,8 +13,8 @@ namespace tribosim {
 class Plugin;
 
 enum class ParamType {
-    number,       // double, with unit and range
-    integer,      // int64
+    number,   // double, with unit and range
+    integer,  // int64
     boolean,
     string,       // optionally one of `choices`
     number_list,  // array of doubles (unit applies to each)
@@ -30,14 +30,14 @@ using ParamValue = std::variant<std::monostate, double, long long, bool, std::st
 struct ParamSpec {
     std::string name;
     ParamType type = ParamType::number;
-    std::string unit;            // SI unit ("Pa", "m", "K", "1" for dimensionless); empty for non-numbers
-    std::string description;     // one line
-    ParamValue default_value;    // monostate: required
+    std::string unit;          // SI unit ("Pa", "m", "K", "1" for dimensionless); empty for non-numbers
+    std::string description;   // one line
+    ParamValue default_value;  // monostate: required
     double minimum = -std::numeric_limits<double>::infinity();
     double maximum = std::numeric_limits<double>::infinity();
-    bool exclusive_minimum = false;  // value must be > minimum rather than >=
+    bool exclusive_minimum = false;    // value must be > minimum rather than >=
     std::vector<std::string> choices;  // for string
-    std::string node_kind;       // for node references
+    std::string node_kind;             // for node references
     bool required() const { return std::holds_alternative<std::monostate>(default_value); }
 };
 
@@ -85,7 +85,7 @@ public:
     double number(const std::string& name) const;
     long long integer(const std::string& name) const;
     bool boolean(const std::string& name) const;
-    const std::string& string(const std::string& name) const;   // also body names and file paths
+    const std::string& string(const std::string& name) const;  // also body names and file paths
     const std::vector<double>& number_list(const std::string& name) const;
     bool has(const std::string& name) const;
 
@@ -102,9 +102,7 @@ public:
 
     // used by the kernel
     void set(const std::string& name, ParamValue value) { values_[name] = std::move(value); }
-    void set_node(const std::string& name, const std::string& id, const Plugin* plugin) {
-        nodes_[name] = {id, plugin};
-    }
+    void set_node(const std::string& name, const std::string& id, const Plugin* plugin) { nodes_[name] = {id, plugin}; }
     const std::map<std::string, ParamValue>& values() const { return values_; }
 
 private:

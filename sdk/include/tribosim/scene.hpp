@@ -9,16 +9,16 @@ namespace tribosim {
 
 struct Material {
     std::string name;
-    double youngs_modulus = 0.0;     // Pa
-    double poisson_ratio = 0.0;      // -
-    double hardness = 0.0;           // Pa (0: not given)
-    double yield_stress = 0.0;       // Pa (0: not given)
-    double conductivity = 0.0;       // W/(m K) (0: not given)
-    double density = 0.0;            // kg/m^3
-    double specific_heat = 0.0;      // J/(kg K)
+    double youngs_modulus = 0.0;  // Pa
+    double poisson_ratio = 0.0;   // -
+    double hardness = 0.0;        // Pa (0: not given)
+    double yield_stress = 0.0;    // Pa (0: not given)
+    double conductivity = 0.0;    // W/(m K) (0: not given)
+    double density = 0.0;         // kg/m^3
+    double specific_heat = 0.0;   // J/(kg K)
 
     double thermal_diffusivity() const { return conductivity / (density * specific_heat); }  // m^2/s
-    double plane_strain_modulus() const {  // E / (1 - nu^2), Pa
+    double plane_strain_modulus() const {                                                    // E / (1 - nu^2), Pa
         return youngs_modulus / (1.0 - poisson_ratio * poisson_ratio);
     }
 };
@@ -26,7 +26,7 @@ struct Material {
 struct Body {
     std::string name;
     Material material;
-    double speed = 0.0;              // m/s, velocity of the surface along x in the contact frame
+    double speed = 0.0;                // m/s, velocity of the surface along x in the contact frame
     double bulk_temperature = 293.15;  // K
 };
 

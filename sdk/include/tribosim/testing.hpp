@@ -82,8 +82,7 @@ private:
 };
 
 // A scene of two bodies "upper" and "lower" on an nx-by-ny grid with spacing dx = dy.
-Scene make_scene(int nx, int ny, double spacing, Boundary boundary, const Material& upper,
-                 const Material& lower);
+Scene make_scene(int nx, int ny, double spacing, Boundary boundary, const Material& upper, const Material& lower);
 Material steel();  // E = 210 GPa, nu = 0.3, K = 45 W/mK, rho = 7850 kg/m^3, c = 470 J/kgK
 
 // Configure a plugin from (name, value) pairs, filling defaults from its schema like the kernel.
@@ -116,7 +115,9 @@ std::unique_ptr<Interface> linked_plugin() {
 }
 
 // The linked plugin's parameter schema, as the kernel validates against it.
-inline const ParameterSchema& linked_schema() { return linked_plugin_info().schema(); }
+inline const ParameterSchema& linked_schema() {
+    return linked_plugin_info().schema();
+}
 
 // Creates the linked plugin and configures it with `values` (defaults filled from its schema).
 template <class Interface = ProcessNode>

@@ -4,22 +4,24 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
 
-#include "tribosim/numerics/fftw_planner.hpp"
 #include <tuple>
+#include "tribosim/numerics/fftw_planner.hpp"
 
 namespace tribosim::numerics {
 namespace {
 
 // FFTW's planner (and wisdom) is not thread-safe; executing a plan on new arrays is. One lock
 // for every sdk module that plans.
-std::mutex& planner_mutex() { return fftw_planner_mutex(); }
+std::mutex& planner_mutex() {
+    return fftw_planner_mutex();
+}
 
 unsigned planner_flags = FFTW_MEASURE;
 int transform_threads = 1;
@@ -33,7 +35,7 @@ double planner_time_limit = default_planner_time_limit;
 // those of the output are used: the row transforms (along y) are done for those rows alone and
 // the column transforms (along x) for all columns, 3/4 of the work of the full 2D transforms.
 struct PlanPair {
-    fftw_plan forward = nullptr;   // full 2D, for dense data (kernel coefficients)
+    fftw_plan forward = nullptr;  // full 2D, for dense data (kernel coefficients)
     fftw_plan backward = nullptr;
     fftw_plan rows_forward = nullptr;  // r2c along y of the data rows (null: no x padding)
     fftw_plan columns_forward = nullptr;
@@ -63,13 +65,15 @@ const PlanPair& plans_for(int padded_nx, int padded_ny, int data_rows) {
     if (data_rows < padded_nx) {
         const int complex_ny = padded_ny / 2 + 1;
         const fftw_iodim row{padded_ny, 1, 1};
-        const fftw_iodim rows_in_real{data_rows, 2 * complex_ny, complex_ny};   // real stride, complex stride
+        const fftw_iodim rows_in_real{data_rows, 2 * complex_ny, complex_ny};  // real stride, complex stride
         const fftw_iodim rows_in_complex{data_rows, complex_ny, 2 * complex_ny};
         const fftw_iodim column{padded_nx, complex_ny, complex_ny};
         const fftw_iodim columns{complex_ny, 1, 1};
         plans.rows_forward = fftw_plan_guru_dft_r2c(1, &row, 1, &rows_in_real, real, scratch, planner_flags);
-        plans.columns_forward = fftw_plan_guru_dft(1, &column, 1, &columns, scratch, scratch, FFTW_FORWARD, planner_flags);
-        plans.columns_backward = fftw_plan_guru_dft(1, &column, 1, &columns, scratch, scratch, FFTW_BACKWARD, planner_flags);
+        plans.columns_forward =
+            fftw_plan_guru_dft(1, &column, 1, &columns, scratch, scratch, FFTW_FORWARD, planner_flags);
+        plans.columns_backward =
+            fftw_plan_guru_dft(1, &column, 1, &columns, scratch, scratch, FFTW_BACKWARD, planner_flags);
         plans.rows_backward = fftw_plan_guru_dft_c2r(1, &row, 1, &rows_in_complex, scratch, real, planner_flags);
         pruned_ok = plans.rows_forward && plans.columns_forward && plans.columns_backward && plans.rows_backward;
     }
@@ -111,11 +115,11 @@ struct Convolution::Impl {
     Grid grid;
     int padded_nx = 0;
     int padded_ny = 0;
-    int complex_ny = 0;    // padded_ny / 2 + 1
-    int real_stride = 0;   // 2 * complex_ny: row stride of the in-place real view
+    int complex_ny = 0;   // padded_ny / 2 + 1
+    int real_stride = 0;  // 2 * complex_ny: row stride of the in-place real view
     std::size_t complex_count = 0;
     const PlanPair* plans = nullptr;
-    FftwBuffer buffer;             // transform work array (in place)
+    FftwBuffer buffer;              // transform work array (in place)
     mutable FftwBuffer sum_buffer;  // spectral accumulator of apply_sum, made on first use
 
     double* real() const { return reinterpret_cast<double*>(buffer.get()); }
@@ -211,9 +215,15 @@ Convolution::Convolution(const Grid& grid) : impl_(std::make_unique<Impl>()) {
 
 Convolution::~Convolution() = default;
 
-int Convolution::padded_nx() const { return impl_->padded_nx; }
-int Convolution::padded_ny() const { return impl_->padded_ny; }
-const Grid& Convolution::grid() const { return impl_->grid; }
+int Convolution::padded_nx() const {
+    return impl_->padded_nx;
+}
+int Convolution::padded_ny() const {
+    return impl_->padded_ny;
+}
+const Grid& Convolution::grid() const {
+    return impl_->grid;
+}
 
 KernelSpectrum Convolution::spectrum(const CoefficientFunction& coefficient) const {
     const Impl& m = *impl_;
@@ -328,8 +338,8 @@ Convolution::ConstBufferView Convolution::transform(const KernelSpectrum& kernel
     return ConstBufferView(data, m.grid.nx, m.grid.ny, Eigen::OuterStride<>(m.real_stride));
 }
 
-void Convolution::apply_sum(const std::vector<const KernelSpectrum*>& kernels,
-                            const std::vector<const Field*>& inputs, Field& out) const {
+void Convolution::apply_sum(const std::vector<const KernelSpectrum*>& kernels, const std::vector<const Field*>& inputs,
+                            Field& out) const {
     const Impl& m = *impl_;
     if (kernels.size() != inputs.size() || kernels.empty())
         throw std::invalid_argument("Convolution::apply_sum: need as many kernels as inputs, at least one");
@@ -369,9 +379,12 @@ void Convolution::apply_sum(const std::vector<const KernelSpectrum*>& kernels,
 std::string default_wisdom_path() {
     if (const char* path = std::getenv("TRIBOSIM_FFTW_WISDOM")) return path;
     std::filesystem::path base;
-    if (const char* cache = std::getenv("XDG_CACHE_HOME")) base = cache;
-    else if (const char* home = std::getenv("HOME")) base = std::filesystem::path(home) / ".cache";
-    else return "";
+    if (const char* cache = std::getenv("XDG_CACHE_HOME"))
+        base = cache;
+    else if (const char* home = std::getenv("HOME"))
+        base = std::filesystem::path(home) / ".cache";
+    else
+        return "";
     return (base / "tribosim" / "fftw-wisdom").string();
 }
 

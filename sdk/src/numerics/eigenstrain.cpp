@@ -186,8 +186,8 @@ CuboidPotentials cuboid_potentials(double x, double y, double z, double hx, doub
         const bool upper_y = corner & 2;
         const bool upper_z = corner & 4;
         const double sign = ((upper_x ? 1 : 0) + (upper_y ? 1 : 0) + (upper_z ? 1 : 0)) % 2 == 0 ? 1.0 : -1.0;
-        const Corner c = corner_functions(upper_x ? x - hx : x + hx, upper_y ? y - hy : y + hy,
-                                          upper_z ? z - hz : z + hz);
+        const Corner c =
+            corner_functions(upper_x ? x - hx : x + hx, upper_y ? y - hy : y + hy, upper_z ? z - hz : z + hz);
         for (std::size_t n = 0; n < 15; ++n) result.psi[n] += sign * corner_psi(c, table.counts[n]);
     }
     return result;
@@ -209,7 +209,8 @@ SymmetricTensor infinite_space_stress(const SymmetricTensor& eigenstrain, double
 
 SymmetricTensor image_pair_stress(const SymmetricTensor& eigenstrain, double x, double y, double z, double depth,
                                   double hx, double hy, double hz, double youngs_modulus, double poisson_ratio) {
-    SymmetricTensor direct = infinite_space_stress(eigenstrain, x, y, z - depth, hx, hy, hz, youngs_modulus, poisson_ratio);
+    SymmetricTensor direct =
+        infinite_space_stress(eigenstrain, x, y, z - depth, hx, hy, hz, youngs_modulus, poisson_ratio);
     const SymmetricTensor image =
         infinite_space_stress(reflected(eigenstrain), x, y, z + depth, hx, hy, hz, youngs_modulus, poisson_ratio);
     for (std::size_t c = 0; c < 6; ++c) direct[c] += image[c];
@@ -307,10 +308,10 @@ void parallel_for(int count, int threads, const Body& body) {
 struct OperatorTables {
     int psi_index[6][6];
     int phi_psi[6][3];
-    int phi_terms[6][6];          // 0, 1 or 2 distinct Phi components in M[c][d]
+    int phi_terms[6][6];  // 0, 1 or 2 distinct Phi components in M[c][d]
     int phi_component[6][6][2];
     double phi_multiplicity[6][6][2];
-    bool odd_x[6], odd_y[6];      // component has an odd number of x (y) indices
+    bool odd_x[6], odd_y[6];  // component has an odd number of x (y) indices
     OperatorTables() {
         static constexpr int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
         auto psi_of = [](int i, int j, int k, int l) {
@@ -478,7 +479,8 @@ EigenstrainHalfSpace::EigenstrainHalfSpace(const Grid& grid, int layers, double 
         m.surface_backward = fftw_plan_dft_c2r_2d(m.padded_x, m.padded_y, m.surface_spectrum.get(),
                                                   m.surface_real_buffer.get(), FFTW_ESTIMATE);
     }
-    if (!m.surface_forward || !m.surface_backward) throw std::runtime_error("eigenstrain influence: FFTW could not plan");
+    if (!m.surface_forward || !m.surface_backward)
+        throw std::runtime_error("eigenstrain influence: FFTW could not plan");
     m.build_psi_spectra();
     m.build_traction_spectra();
     m.build_displacement_spectra(unit_pressure_stress);
@@ -536,8 +538,8 @@ void EigenstrainHalfSpace::Impl::build_psi_spectra() {
     const auto& table = potential_table();
     // Sample every kernel on the quadrant di, dj >= 0 in one pass (the corner functions are
     // shared); the x and y parity of Psi,ijkl is (-1)^count.
-    const std::size_t quadrant = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
-                                 static_cast<std::size_t>(padded_z);
+    const std::size_t quadrant =
+        static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(padded_z);
     auto quadrant_index = [&](int di, int dj, int iz) {
         return (static_cast<std::size_t>(di) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(dj)) *
                    static_cast<std::size_t>(padded_z) +
@@ -554,7 +556,8 @@ void EigenstrainHalfSpace::Impl::build_psi_spectra() {
                 const CuboidPotentials p = cuboid_potentials(di * grid.dx, dj * grid.dy, offset * dz, hx, hy, hz);
                 const int iz = (offset + padded_z) % padded_z;
                 for (int n = 0; n < 15; ++n)
-                    samples[static_cast<std::size_t>(n)][quadrant_index(di, dj, iz)] = p.psi[static_cast<std::size_t>(n)];
+                    samples[static_cast<std::size_t>(n)][quadrant_index(di, dj, iz)] =
+                        p.psi[static_cast<std::size_t>(n)];
             }
     });
     // Each kernel: mirrored into the full padded grid, transformed (one-off: estimated plan),
@@ -599,10 +602,10 @@ void EigenstrainHalfSpace::Impl::build_psi_spectra() {
         for (int qx = 0; qx < quarter_x; ++qx)
             for (int qy = 0; qy < quarter_y; ++qy)
                 for (int kz = 0; kz < spectrum_z; ++kz) {
-                    const std::size_t source =
-                        (static_cast<std::size_t>(qx) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(qy)) *
-                            static_cast<std::size_t>(spectrum_z) +
-                        static_cast<std::size_t>(kz);
+                    const std::size_t source = (static_cast<std::size_t>(qx) * static_cast<std::size_t>(padded_y) +
+                                                static_cast<std::size_t>(qy)) *
+                                                   static_cast<std::size_t>(spectrum_z) +
+                                               static_cast<std::size_t>(kz);
                     fftw_complex& target = psi_quarter[quarter_index(qx, qy, kz) + static_cast<std::size_t>(n)];
                     target[0] = spectrum[source][0];
                     target[1] = spectrum[source][1];
@@ -630,7 +633,8 @@ void EigenstrainHalfSpace::Impl::build_layer_spectra(std::vector<FftwArray<fftw_
                 const GaussRule& rule = std::hypot(distance, depth) < 3.0 * cell ? fine : coarse;
                 const std::array<double, 6> value = sample(di, dj, depth, rule);
                 for (int c = 0; c < 6; ++c)
-                    store_quadrant(samples[static_cast<std::size_t>(c)].get(), di, dj, c, value[static_cast<std::size_t>(c)]);
+                    store_quadrant(samples[static_cast<std::size_t>(c)].get(), di, dj, c,
+                                   value[static_cast<std::size_t>(c)]);
             }
         });
         for (int c = 0; c < 6; ++c) {
@@ -669,8 +673,8 @@ void EigenstrainHalfSpace::Impl::store_quadrant(double* samples, int di, int dj,
             if (sy == 1 && dj == 0) continue;
             const int ix = sx == 0 ? di : padded_x - di;
             const int iy = sy == 0 ? dj : padded_y - dj;
-            const bool flip =
-                ((sx == 1) && (parity_count(component, 0) % 2 == 1)) != ((sy == 1) && (parity_count(component, 1) % 2 == 1));
+            const bool flip = ((sx == 1) && (parity_count(component, 0) % 2 == 1)) !=
+                              ((sy == 1) && (parity_count(component, 1) % 2 == 1));
             samples[static_cast<std::size_t>(ix) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(iy)] =
                 flip ? -value : value;
         }
@@ -701,7 +705,8 @@ void EigenstrainHalfSpace::Impl::surface_terms(const TensorLayers& eigenstrain) 
     if (surface_cached && key == surface_key) return;
     const int nx = grid.nx, ny = grid.ny;
     for (fftw_complex* accumulator : {traction_accumulator.get(), displacement_accumulator.get()})
-        std::fill(reinterpret_cast<double*>(accumulator), reinterpret_cast<double*>(accumulator) + 2 * surface_complex, 0.0);
+        std::fill(reinterpret_cast<double*>(accumulator), reinterpret_cast<double*>(accumulator) + 2 * surface_complex,
+                  0.0);
     for (int k = 0; k < nz; ++k)
         for (int c = 0; c < 6; ++c) {
             const auto& layer = eigenstrain[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)];
@@ -710,8 +715,8 @@ void EigenstrainHalfSpace::Impl::surface_terms(const TensorLayers& eigenstrain) 
             std::fill(real, real + surface_real, 0.0);
             for (int i = 0; i < nx; ++i)
                 for (int j = 0; j < ny; ++j)
-                    real[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) + static_cast<std::size_t>(j)] =
-                        layer(i, j);
+                    real[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) +
+                         static_cast<std::size_t>(j)] = layer(i, j);
             fftw_execute_dft_r2c(surface_forward, real, surface_spectrum.get());
             const std::size_t kernel_index = static_cast<std::size_t>(k * 6 + c);
             const fftw_complex* traction = traction_spectra[kernel_index].get();
@@ -730,8 +735,9 @@ void EigenstrainHalfSpace::Impl::surface_terms(const TensorLayers& eigenstrain) 
         out.resize(nx, ny);
         for (int i = 0; i < nx; ++i)
             for (int j = 0; j < ny; ++j)
-                out(i, j) = normalisation * surface_real_buffer[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) +
-                                                                static_cast<std::size_t>(j)];
+                out(i, j) = normalisation *
+                            surface_real_buffer[static_cast<std::size_t>(i) * static_cast<std::size_t>(padded_y) +
+                                                static_cast<std::size_t>(j)];
     };
     inverse(traction_accumulator.get(), cached_pressure);
     inverse(displacement_accumulator.get(), cached_displacement);
@@ -794,7 +800,8 @@ void EigenstrainHalfSpace::Impl::combine() {
     std::vector<std::thread> workers;
     // per-thread scratch (M, Phi, s; real and imaginary parts), kept between calls
     const std::size_t scratch_size = 2 * (36 + 6 + 6) * lines;
-    if (combine_scratch.size() < static_cast<std::size_t>(threads)) combine_scratch.resize(static_cast<std::size_t>(threads));
+    if (combine_scratch.size() < static_cast<std::size_t>(threads))
+        combine_scratch.resize(static_cast<std::size_t>(threads));
     for (auto& scratch : combine_scratch) scratch.resize(scratch_size);
     auto work = [&](int first) {
         double* scratch = combine_scratch[static_cast<std::size_t>(first)].data();
@@ -930,7 +937,8 @@ void EigenstrainHalfSpace::apply(const TensorLayers& eigenstrain, TensorLayers& 
     for (const auto& component : eigenstrain)
         for (const auto& layer : component)
             for (int i = 0; i < nx; ++i)
-                if (!m.row_used[static_cast<std::size_t>(i)] && !layer.row(i).isZero(0.0)) m.row_used[static_cast<std::size_t>(i)] = 1;
+                if (!m.row_used[static_cast<std::size_t>(i)] && !layer.row(i).isZero(0.0))
+                    m.row_used[static_cast<std::size_t>(i)] = 1;
 
     for (int c = 0; c < 6; ++c) {
         auto& out = stress[static_cast<std::size_t>(c)];
@@ -964,9 +972,15 @@ void EigenstrainHalfSpace::apply(const TensorLayers& eigenstrain, TensorLayers& 
     surface_pressure = m.cached_pressure;
 }
 
-const Grid& EigenstrainHalfSpace::grid() const { return impl_->grid; }
-int EigenstrainHalfSpace::layers() const { return impl_->nz; }
-double EigenstrainHalfSpace::layer_thickness() const { return impl_->dz; }
+const Grid& EigenstrainHalfSpace::grid() const {
+    return impl_->grid;
+}
+int EigenstrainHalfSpace::layers() const {
+    return impl_->nz;
+}
+double EigenstrainHalfSpace::layer_thickness() const {
+    return impl_->dz;
+}
 
 std::size_t EigenstrainHalfSpace::memory_bytes() const {
     const Impl& m = *impl_;

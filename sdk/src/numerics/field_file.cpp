@@ -20,7 +20,9 @@ std::string location(const std::string& path, int line, int column = 0) {
     return where;
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_blank(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 // The numbers of one data line; `column` of each value for messages.
 void parse_line(const std::string& text, const std::string& path, int line_number, std::vector<double>& values) {
@@ -53,8 +55,9 @@ void parse_line(const std::string& text, const std::string& path, int line_numbe
         if (result.ec != std::errc() || result.ptr != digits.data() + digits.size())
             throw InputError(location(path, line_number, column), "'" + std::string(token) + "' is not a number");
         if (!std::isfinite(value))
-            throw InputError(location(path, line_number, column),
-                             "value '" + std::string(token) + "' is not finite (missing data must be filled before import)");
+            throw InputError(
+                location(path, line_number, column),
+                "value '" + std::string(token) + "' is not finite (missing data must be filled before import)");
         values.push_back(value);
         after_separator = false;
         pos = end;

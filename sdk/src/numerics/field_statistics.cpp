@@ -29,8 +29,7 @@ ThresholdCount count_above(const Field& value, const Field* contact_mask, double
 
 std::vector<std::string> temperature_field_names(const Scene& scene, const std::string& selection,
                                                  const std::string& parameter) {
-    if (selection == "both")
-        return {"temperature." + scene.bodies[0].name, "temperature." + scene.bodies[1].name};
+    if (selection == "both") return {"temperature." + scene.bodies[0].name, "temperature." + scene.bodies[1].name};
     for (const auto& body : scene.bodies)
         if (body.name == selection) return {"temperature." + body.name};
     throw ParameterError(parameter, "'" + selection + "' is neither \"both\" nor a body of the scene ('" +

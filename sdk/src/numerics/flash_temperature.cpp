@@ -28,7 +28,10 @@ struct FlashTemperature::Entry {
 };
 
 FlashTemperature::FlashTemperature(const Grid& grid, std::size_t cache_capacity)
-    : grid_(grid), capacity_(std::max<std::size_t>(cache_capacity, 2)), convolution_(grid) {}
+    : grid_(grid),
+      capacity_(std::max<std::size_t>(cache_capacity, 2)),
+      convolution_(grid) {
+}
 
 FlashTemperature::~FlashTemperature() = default;
 
@@ -58,7 +61,8 @@ const KernelSpectrum& FlashTemperature::combined_spectrum(const Entry& first, co
         const auto start = std::chrono::steady_clock::now();
         const MovingHeatSourceKernel& a = *first.kernel;
         const MovingHeatSourceKernel& b = *second.kernel;
-        combined_ = convolution_.spectrum([&](int di, int dj) { return a.coefficient(di, dj) + b.coefficient(di, dj); });
+        combined_ =
+            convolution_.spectrum([&](int di, int dj) { return a.coefficient(di, dj) + b.coefficient(di, dj); });
         combined_first_ = first.kernel.get();
         combined_second_ = second.kernel.get();
         combined_keep_first_ = first.kernel;  // keep the pointers valid as a cache key
@@ -93,8 +97,8 @@ FlashResult FlashTemperature::solve(const FlashBody& body1, const FlashBody& bod
     if (!heat_flux.allFinite()) throw std::invalid_argument("flash temperature: heat flux is not finite");
     FlashResult result;
     const Eigen::Index size = static_cast<Eigen::Index>(grid_.size());
-    for (Field* field : {&temperature1, &temperature2, &partition_factor, &scatter_, &gathered_, &rise1_, &rise2_,
-                         &flux1_, &flux2_})
+    for (Field* field :
+         {&temperature1, &temperature2, &partition_factor, &scatter_, &gathered_, &rise1_, &rise2_, &flux1_, &flux2_})
         if (field->rows() != grid_.nx || field->cols() != grid_.ny) field->resize(grid_.nx, grid_.ny);
     if (previous_factor_.rows() != grid_.nx || previous_factor_.cols() != grid_.ny)
         previous_factor_ = Field::Constant(grid_.nx, grid_.ny, std::numeric_limits<double>::quiet_NaN());
@@ -124,15 +128,10 @@ FlashResult FlashTemperature::solve(const FlashBody& body1, const FlashBody& bod
     const PartitionCase problem{body1, body2, heat_flux, entry1, entry2, total_heat};
     Temperatures out{temperature1, temperature2, partition_factor};
     switch (options.partition) {
-        case HeatPartition::global:
-            solve_global(problem, out, result);
-            return result;
-        case HeatPartition::local:
-            solve_local(problem, options, out, result);
-            return result;
+        case HeatPartition::global: solve_global(problem, out, result); return result;
+        case HeatPartition::local: solve_local(problem, options, out, result); return result;
         case HeatPartition::body1:
-        case HeatPartition::body2:
-            break;
+        case HeatPartition::body2: break;
     }
     // all heat into one body
     const double factor = options.partition == HeatPartition::body1 ? 1.0 : 0.0;
@@ -168,8 +167,8 @@ void FlashTemperature::solve_global(const PartitionCase& problem, Temperatures& 
         return max_over(contact_nodes_, rise1_, body1.bulk_temperature, f) -
                max_over(contact_nodes_, rise2_, body2.bulk_temperature, 1.0 - f);
     };
-    const double scale = std::max({rise1_.abs().maxCoeff(), rise2_.abs().maxCoeff(),
-                                   std::abs(body1.bulk_temperature - body2.bulk_temperature)});
+    const double scale = std::max(
+        {rise1_.abs().maxCoeff(), rise2_.abs().maxCoeff(), std::abs(body1.bulk_temperature - body2.bulk_temperature)});
     double factor = 0.0;
     if (rise1_.abs().maxCoeff() == 0.0 && rise2_.abs().maxCoeff() == 0.0) {
         factor = 0.0;  // no heat: the partition is undefined, nothing is partitioned

@@ -52,7 +52,9 @@ double tangential_tail(double x, double y, double period, int images) {
     return integral + derivative / 24.0;
 }
 
-bool valid_grid(const Grid& grid) { return grid.dx > 0.0 && grid.dy > 0.0 && grid.nx > 0 && grid.ny > 0; }
+bool valid_grid(const Grid& grid) {
+    return grid.dx > 0.0 && grid.dy > 0.0 && grid.nx > 0 && grid.ny > 0;
+}
 
 }  // namespace
 

@@ -30,8 +30,8 @@ double regrowth_on_layer(double rate_constant, double growth_time, double layer_
     return grown_squared / (layer_thickness + std::sqrt(h2 - grown_squared));
 }
 
-double growth_allowance(const GrowthModel& model, GrowthAllowance allowance, double growth_time,
-                        double temperature, double layer_thickness) {
+double growth_allowance(const GrowthModel& model, GrowthAllowance allowance, double growth_time, double temperature,
+                        double layer_thickness) {
     if (!(growth_time >= 0.0)) throw std::invalid_argument("growth_allowance: negative growth time");
     if (allowance == GrowthAllowance::from_zero) return model.thickness(growth_time, temperature);
     if (!(layer_thickness > 0.0)) throw std::invalid_argument("growth_allowance: layer thickness must be positive");

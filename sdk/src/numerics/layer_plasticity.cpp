@@ -70,9 +70,8 @@ StressTensor layer_trial_stress(const StressTensor& bulk_surface_stress, double 
     return t;
 }
 
-LayerState layer_return(const StressTensor& bulk_surface_stress, double pressure, double traction_x,
-                        double traction_y, const IsotropicElasticity& bulk, const LayerProperties& layer,
-                        LayerStressForm form) {
+LayerState layer_return(const StressTensor& bulk_surface_stress, double pressure, double traction_x, double traction_y,
+                        const IsotropicElasticity& bulk, const LayerProperties& layer, LayerStressForm form) {
     LayerState state;
     state.trial = layer_trial_stress(bulk_surface_stress, pressure, traction_x, traction_y, bulk, layer, form);
     const StressTensor& t = state.trial;

@@ -38,8 +38,8 @@ void corner(SurfaceLoad load, double u, double v, double z, double nu, double ou
         out[5] = -zz / (rho * rho_plus_u);
     } else {
         const double log_rho_plus_v = std::log(rho_plus_v);
-        out[0] = 2.0 * log_rho_plus_v + 2.0 * nu * v / rho_plus_z + z * v / (rho * rho_plus_z) +
-                 zz / (rho * rho_plus_v);
+        out[0] =
+            2.0 * log_rho_plus_v + 2.0 * nu * v / rho_plus_z + z * v / (rho * rho_plus_z) + zz / (rho * rho_plus_v);
         out[1] = -z * v / (rho * rho_plus_z) - 2.0 * nu * v / rho_plus_z + 2.0 * nu * log_rho_plus_v;
         out[2] = -zz / (rho * rho_plus_v);
         out[3] = std::log(rho_plus_u) - z * u / (rho * rho_plus_z) - 2.0 * nu * u / rho_plus_z;
@@ -71,8 +71,8 @@ double StressTensor::operator[](int component) const {
     throw std::out_of_range("stress component index");
 }
 
-StressTensor rectangle_stress(SurfaceLoad load, double x, double y, double z, double x_low, double x_high,
-                              double y_low, double y_high, double poisson_ratio) {
+StressTensor rectangle_stress(SurfaceLoad load, double x, double y, double z, double x_low, double x_high, double y_low,
+                              double y_high, double poisson_ratio) {
     double sum[kStressComponents] = {};
     double value[kStressComponents];
     const double us[2] = {x - x_low, x - x_high};
@@ -87,10 +87,9 @@ StressTensor rectangle_stress(SurfaceLoad load, double x, double y, double z, do
     return to_tensor(sum);
 }
 
-StressTensor patch_stress(SurfaceLoad load, double x, double y, double z, double half_width_x,
-                          double half_width_y, double poisson_ratio) {
-    return rectangle_stress(load, x, y, z, -half_width_x, half_width_x, -half_width_y, half_width_y,
-                            poisson_ratio);
+StressTensor patch_stress(SurfaceLoad load, double x, double y, double z, double half_width_x, double half_width_y,
+                          double poisson_ratio) {
+    return rectangle_stress(load, x, y, z, -half_width_x, half_width_x, -half_width_y, half_width_y, poisson_ratio);
 }
 
 StressTensor boussinesq_stress(double x, double y, double z, double nu) {
@@ -143,8 +142,8 @@ std::array<double, 3> principal_stresses(const StressTensor& s) {
     if (q2 <= 0.0) return {mean, mean, mean};
     const double q = std::sqrt(q2);
     // det of the deviator / (2 q^3)
-    const double det = dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) +
-                       s.xz * (s.xy * s.yz - dyy * s.xz);
+    const double det =
+        dxx * (dyy * dzz - s.yz * s.yz) - s.xy * (s.xy * dzz - s.yz * s.xz) + s.xz * (s.xy * s.yz - dyy * s.xz);
     const double r = std::clamp(det / (2.0 * q2 * q), -1.0, 1.0);
     const double phi = std::acos(r) / 3.0;
     const double s1 = mean + 2.0 * q * std::cos(phi);
@@ -163,16 +162,18 @@ double principal_shear_stress(const StressTensor& s) {
     return 0.5 * (p[0] - p[2]);
 }
 
-double hydrostatic_stress(const StressTensor& s) { return (s.xx + s.yy + s.zz) / 3.0; }
+double hydrostatic_stress(const StressTensor& s) {
+    return (s.xx + s.yy + s.zz) / 3.0;
+}
 
 // ---------------------------------------------------------------------------------------------
 
-StressInfluence::StressInfluence(const Grid& grid, SurfaceLoad load, double depth, double poisson_ratio,
-                                 int images)
+StressInfluence::StressInfluence(const Grid& grid, SurfaceLoad load, double depth, double poisson_ratio, int images)
     : grid_(grid) {
     if (grid.boundary == Boundary::periodic)
-        throw std::invalid_argument("subsurface stress: periodic grids are not supported (use non_periodic or "
-                                    "line_contact)");
+        throw std::invalid_argument(
+            "subsurface stress: periodic grids are not supported (use non_periodic or "
+            "line_contact)");
     if (depth < 0.0) throw std::invalid_argument("subsurface stress: depth must be >= 0");
     const bool line = grid.boundary == Boundary::line_contact;
     if (!line) images = 0;
@@ -195,7 +196,8 @@ StressInfluence::StressInfluence(const Grid& grid, SurfaceLoad load, double dept
         for (int l = 0; l < nv_lattice; ++l) {
             const double v = (l + l_min + 0.5) * grid.dy;
             corner(load, u, v, depth, poisson_ratio, value);
-            for (int c = 0; c < kStressComponents; ++c) lattice[c][static_cast<std::size_t>(k) * nv_lattice + l] = value[c];
+            for (int c = 0; c < kStressComponents; ++c)
+                lattice[c][static_cast<std::size_t>(k) * nv_lattice + l] = value[c];
         }
     }
     const int ntable_x = 2 * nx - 1;
@@ -244,8 +246,8 @@ double StressInfluence::operator()(StressComponent component, int di, int dj) co
     } else if (dj < dj_min_ || dj >= dj_min_ + offsets_y_) {
         return 0.0;
     }
-    return table_[static_cast<int>(component)][static_cast<std::size_t>(di + offsets_x_ - 1) * offsets_y_ +
-                                                (dj - dj_min_)];
+    return table_[static_cast<int>(component)]
+                 [static_cast<std::size_t>(di + offsets_x_ - 1) * offsets_y_ + (dj - dj_min_)];
 }
 
 CoefficientFunction StressInfluence::coefficients(StressComponent component) const {
@@ -254,9 +256,11 @@ CoefficientFunction StressInfluence::coefficients(StressComponent component) con
 
 // ---------------------------------------------------------------------------------------------
 
-SubsurfaceStress::SubsurfaceStress(const Grid& grid, std::vector<double> depths, double poisson_ratio,
-                                   bool with_shear)
-    : convolution_(grid), depths_(std::move(depths)), poisson_ratio_(poisson_ratio), with_shear_(with_shear) {
+SubsurfaceStress::SubsurfaceStress(const Grid& grid, std::vector<double> depths, double poisson_ratio, bool with_shear)
+    : convolution_(grid),
+      depths_(std::move(depths)),
+      poisson_ratio_(poisson_ratio),
+      with_shear_(with_shear) {
     if (depths_.empty()) throw std::invalid_argument("subsurface stress: no depths");
     pressure_kernels_.resize(depths_.size());
     if (with_shear_) shear_kernels_.resize(depths_.size());

@@ -60,7 +60,7 @@ const ReferenceRule& rule() {
 // a reciprocal part in s = 1 / u in [1 / U, 1], where the integrand of a stationary body
 // becomes smooth and finite (it decays like 1 / u^2).
 struct Span {
-    double a, b;      // in u (linear) or s = 1 / u (reciprocal)
+    double a, b;  // in u (linear) or s = 1 / u (reciprocal)
     bool reciprocal;
 };
 
@@ -82,10 +82,10 @@ void span_nodes(const Span& span, double* u, double* jacobian) {
 
 // One direction of the grid in units of h.
 struct Direction {
-    double half = 0.5;         // half cell width / h
-    double drift = 0.0;        // V h / (4 kappa) along x, 0 along y
+    double half = 0.5;   // half cell width / h
+    double drift = 0.0;  // V h / (4 kappa) along x, 0 along y
     bool periodic = false;
-    double period = 0.0;       // n d / h
+    double period = 0.0;  // n d / h
 };
 
 // erf difference of one cell seen from offset xi at u, with the images of all periods.
@@ -141,13 +141,13 @@ std::vector<Span> initial_spans(double u_end, double farthest) {
 // sums the adaptive refinement compares.
 struct Panel {
     Span span;
-    Eigen::MatrixXd edge_x;     // E_x at (offset, node)
-    Eigen::MatrixXd edge_y;     // E_y at (|offset|, node)
-    Eigen::VectorXd weight;     // Kronrod weight x Jacobian x scale
-    double sum = 0.0;           // sum over all offsets of this panel's contribution
-    double self = 0.0;          // its contribution to the self coefficient
-    double error_max = 0.0;     // max over offsets of |Kronrod - Gauss|
-    double error_sum = 0.0;     // sum over offsets of |Kronrod - Gauss|
+    Eigen::MatrixXd edge_x;  // E_x at (offset, node)
+    Eigen::MatrixXd edge_y;  // E_y at (|offset|, node)
+    Eigen::VectorXd weight;  // Kronrod weight x Jacobian x scale
+    double sum = 0.0;        // sum over all offsets of this panel's contribution
+    double self = 0.0;       // its contribution to the self coefficient
+    double error_max = 0.0;  // max over offsets of |Kronrod - Gauss|
+    double error_sum = 0.0;  // sum over offsets of |Kronrod - Gauss|
     bool splittable = true;
 };
 
@@ -288,7 +288,9 @@ const char* steady_state_problem(const Grid& grid, const HeatedBody& body) {
 
 MovingHeatSourceKernel::MovingHeatSourceKernel(const Grid& grid, const HeatedBody& body,
                                                const KernelQuadrature& quadrature)
-    : grid_(grid), body_(body), quadrature_(quadrature) {
+    : grid_(grid),
+      body_(body),
+      quadrature_(quadrature) {
     const auto start = std::chrono::steady_clock::now();
     check_body(body);
     if (grid.nx < 1 || grid.ny < 1 || !(grid.dx > 0.0) || !(grid.dy > 0.0))
@@ -321,8 +323,7 @@ MovingHeatSourceKernel::MovingHeatSourceKernel(const Grid& grid, const HeatedBod
     const double farthest = std::max(xi.cwiseAbs().maxCoeff(), eta.maxCoeff());
     const double scale = h / (4.0 * body.conductivity * std::sqrt(std::numbers::pi));
 
-    PanelSampler sampler{xi, eta, multiplicity, along_x, along_y, self_x, scale,
-                         Eigen::MatrixXd(count_x_, count_y_)};
+    PanelSampler sampler{xi, eta, multiplicity, along_x, along_y, self_x, scale, Eigen::MatrixXd(count_x_, count_y_)};
     std::vector<Panel> panels;
     for (const Span& span : initial_spans(u_end, farthest)) panels.push_back(sampler.evaluate(span));
     const Refinement refinement = refine(panels, sampler, quadrature);
@@ -356,7 +357,8 @@ double MovingHeatSourceKernel::coefficient(int di, int dj) const {
 double rectangle_surface_temperature(double x, double y, double half_x, double half_y, const HeatedBody& body,
                                      double tolerance, double* error) {
     check_body(body);
-    if (!(half_x > 0.0) || !(half_y > 0.0)) throw std::invalid_argument("rectangle source: half widths must be positive");
+    if (!(half_x > 0.0) || !(half_y > 0.0))
+        throw std::invalid_argument("rectangle source: half widths must be positive");
     const double h = 2.0 * std::max(half_x, half_y);
     const Direction along_x{half_x / h, body.speed * h / (4.0 * body.diffusivity), false, 0.0};
     const Direction along_y{half_y / h, 0.0, false, 0.0};

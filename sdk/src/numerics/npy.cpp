@@ -64,7 +64,9 @@ std::size_t product(const std::vector<std::size_t>& shape) {
 
 }  // namespace
 
-std::size_t NpyArray::size() const { return product(shape); }
+std::size_t NpyArray::size() const {
+    return product(shape);
+}
 
 NpyArray read_npy(const std::string& path) {
     std::ifstream file(path, std::ios::binary);
@@ -84,8 +86,8 @@ NpyArray read_npy(const std::string& path) {
         file.read(reinterpret_cast<char*>(bytes), 4);
         header_length = bytes[0] | (bytes[1] << 8) | (bytes[2] << 16) | (static_cast<std::uint32_t>(bytes[3]) << 24);
     } else {
-        throw InputError(path, "unsupported .npy format version " + std::to_string(version[0]) + "." +
-                                   std::to_string(version[1]));
+        throw InputError(
+            path, "unsupported .npy format version " + std::to_string(version[0]) + "." + std::to_string(version[1]));
     }
     std::string header(header_length, '\0');
     file.read(header.data(), header_length);
@@ -107,8 +109,10 @@ NpyArray read_npy(const std::string& path) {
         throw InputError(path, "data type '" + descr + "' is not supported (float64 '<f8' or float32 '<f4')");
     }
     bool fortran_order = false;
-    if (order == "True") fortran_order = true;
-    else if (order != "False") throw InputError(path, "npy header: fortran_order is '" + order + "'");
+    if (order == "True")
+        fortran_order = true;
+    else if (order != "False")
+        throw InputError(path, "npy header: fortran_order is '" + order + "'");
 
     const std::size_t count = array.size();
     std::vector<char> bytes(count * item_size);
@@ -150,8 +154,8 @@ NpyArray read_npy(const std::string& path) {
 Field read_npy_field(const std::string& path) {
     NpyArray array = read_npy(path);
     if (array.shape.size() != 2)
-        throw InputError(path, "expected a 2-D array, the file holds " + std::to_string(array.shape.size()) +
-                                   " dimension(s)");
+        throw InputError(
+            path, "expected a 2-D array, the file holds " + std::to_string(array.shape.size()) + " dimension(s)");
     Field field(static_cast<Eigen::Index>(array.shape[0]), static_cast<Eigen::Index>(array.shape[1]));
     std::copy(array.values.begin(), array.values.end(), field.data());
     return field;
@@ -159,7 +163,8 @@ Field read_npy_field(const std::string& path) {
 
 void write_npy(const std::string& path, const std::vector<std::size_t>& shape, const double* values) {
     std::string shape_text = "(";
-    for (std::size_t d = 0; d < shape.size(); ++d) shape_text += std::to_string(shape[d]) + (shape.size() == 1 ? "," : (d + 1 < shape.size() ? ", " : ""));
+    for (std::size_t d = 0; d < shape.size(); ++d)
+        shape_text += std::to_string(shape[d]) + (shape.size() == 1 ? "," : (d + 1 < shape.size() ? ", " : ""));
     shape_text += ")";
     std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': " + shape_text + ", }";
     // magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64 bytes

@@ -1,10 +1,10 @@
 #include "tribosim/numerics/polonsky_keer.hpp"
 
 #include <algorithm>
-#include <complex>
-#include <numbers>
-#include <cstdint>
 #include <cmath>
+#include <complex>
+#include <cstdint>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -67,7 +67,9 @@ inline double trial_value(double p, double t, double g, bool free, const Step& s
     return std::min(step.hardness, std::max(0.0, p - step.tau_cg * t - bound_step * g));
 }
 
-inline bool is_free(double p, double H) { return (p > 0.0) & (p < H); }
+inline bool is_free(double p, double H) {
+    return (p > 0.0) & (p < H);
+}
 
 // Sums over the free nodes of g - reference (shifted sums keep G accurate near convergence),
 // and with the last iteration's residual r_old for the Polak-Ribiere factor (0 without it).
@@ -75,8 +77,8 @@ struct GapSums {
     long free = 0;
     double sum = 0.0;
     double sum_squares = 0.0;
-    double cross = 0.0;          // sum (g - reference) r_old
-    double previous_sum = 0.0;   // sum r_old
+    double cross = 0.0;         // sum (g - reference) r_old
+    double previous_sum = 0.0;  // sum r_old
     void add(double shifted, double previous) {
         ++free;
         sum += shifted;
@@ -94,7 +96,6 @@ struct GapSums {
         previous_sum += weight * previous;
     }
 };
-
 
 // r_old at a node (0 without Polak-Ribiere)
 inline double previous_at(const float* r_old, std::size_t c) {
@@ -189,7 +190,9 @@ struct PressureChange {
 }  // namespace
 
 PolonskyKeerSolver::PolonskyKeerSolver(const Grid& grid, const ElasticPair& materials)
-    : grid_(grid), materials_(materials), convolution_(grid) {
+    : grid_(grid),
+      materials_(materials),
+      convolution_(grid) {
     if (!(materials.youngs_modulus_1 > 0.0) || !(materials.youngs_modulus_2 > 0.0))
         throw std::invalid_argument("PolonskyKeerSolver: Young's moduli must be positive");
     composite_modulus_ = materials.composite_modulus();
@@ -213,8 +216,9 @@ std::optional<std::string> load_problem(const ContactSettings& settings, const G
     if (!(settings.load >= 0.0) || !std::isfinite(settings.load)) return "the normal load must be finite and >= 0 N";
     const double capacity = settings.hardness * grid.area();
     if (settings.load > capacity)
-        return "load " + std::to_string(settings.load) + " N exceeds hardness x domain area = " +
-               std::to_string(capacity) + " N; the hardness-capped contact cannot carry it";
+        return "load " + std::to_string(settings.load) +
+               " N exceeds hardness x domain area = " + std::to_string(capacity) +
+               " N; the hardness-capped contact cannot carry it";
     return std::nullopt;
 }
 
@@ -234,15 +238,14 @@ ContactResult PolonskyKeerSolver::solve(const Field& separation, const ContactSe
         throw std::invalid_argument(
             "PolonskyKeerSolver: approach control is undefined for line contact (the approach of a "
             "half-space line contact diverges logarithmically); use load control");
-    if (settings.friction != nullptr &&
-        (settings.friction->rows() != grid.nx || settings.friction->cols() != grid.ny))
+    if (settings.friction != nullptr && (settings.friction->rows() != grid.nx || settings.friction->cols() != grid.ny))
         throw std::invalid_argument("PolonskyKeerSolver: friction field is not nx-by-ny");
     if (pressure.rows() != grid.nx || pressure.cols() != grid.ny) pressure = grid.zeros();
     hardness_ = settings.hardness;
 
     const double beta = materials_.dundurs_beta();
-    const bool any_friction =
-        settings.friction != nullptr ? (settings.friction->abs().maxCoeff() > 0.0) : settings.friction_coefficient != 0.0;
+    const bool any_friction = settings.friction != nullptr ? (settings.friction->abs().maxCoeff() > 0.0)
+                                                           : settings.friction_coefficient != 0.0;
     coupled_ = settings.shear_coupling && any_friction && beta != 0.0;
     if (!coupled_) return solve_normal(separation, settings, settings.warm_start, pressure);
 
@@ -287,7 +290,6 @@ ContactResult PolonskyKeerSolver::solve(const Field& separation, const ContactSe
     }
     return total;
 }
-
 
 // The state the normal-contact iteration carries from one step to the next, and its steps
 // (B-1 ... B-20). Each step makes at most one pass over the grid, fusing what the next step
@@ -348,8 +350,8 @@ struct PolonskyKeerSolver::NormalIteration {
     double alpha;         // rigid approach
     const double min_separation;
     bool have_guess = false;
-    double reference = 0.0;  // the shift of the free-set sums
-    GapSums sums;            // over the free set, for the next iteration
+    double reference = 0.0;       // the shift of the free-set sums
+    GapSums sums;                 // over the free set, for the next iteration
     bool reset_direction = true;  // delta = 0: steepest descent step
     double G_old = 0.0;
     int since_refresh = 0;
@@ -420,8 +422,10 @@ bool PolonskyKeerSolver::NormalIteration::initial_load_pressure() {
     double free_sum = 0.0;
     long capped = 0;
     for (std::size_t c = 0; c < n; ++c) {
-        if (p[c] >= H) ++capped;
-        else free_sum += p[c];
+        if (p[c] >= H)
+            ++capped;
+        else
+            free_sum += p[c];
     }
     const double room = target - (capped > 0 ? H * capped : 0.0);
     if (room > 0.0 && free_sum > 0.0) {
@@ -497,7 +501,7 @@ bool PolonskyKeerSolver::NormalIteration::iterate(int iteration) {
     const bool incremental =
         !trial.corrected && trial.capped == 0 && !directions.any_capped_before && since_refresh < refresh_interval;
     const PressureChange update = incremental ? update_incrementally(gap.gap_mean, length, scale)
-                                           : update_by_convolution(gap.gap_mean, length.step, scale);
+                                              : update_by_convolution(gap.gap_mean, length.step, scale);
     return !converged(iteration, update, length.degenerate);
 }
 
@@ -671,8 +675,10 @@ StepLength PolonskyKeerSolver::NormalIteration::step_length(const FreeSetGap& ga
         tau_previous = length.step.tau_cg;
         // preconditioned, the step acts on z ~ M g: the re-entry step in gap units is
         // tau (g . z) / (g . g) over the free set
-        if (!gap.use_z) gap_step = length.step.tau_cg;
-        else if (gap.gap_squares > 0.0) gap_step = length.step.tau_cg * gap.G / gap.gap_squares;
+        if (!gap.use_z)
+            gap_step = length.step.tau_cg;
+        else if (gap.gap_squares > 0.0)
+            gap_step = length.step.tau_cg * gap.G / gap.gap_squares;
     } else {
         // G = 0: the free set is solved, only set changes remain. Otherwise the direction lost
         // conjugacy to rounding: no step now, steepest descent next.
@@ -690,11 +696,10 @@ TrialSums PolonskyKeerSolver::NormalIteration::trial_sums(const FreeSetGap& gap,
                                                           const Step& step) const {
     const double H = hardness, gap_mean = gap.gap_mean;
     const double margin = 1.0 - 1e-12;
-    const bool sum_from_sums = !directions.any_capped_before &&
-                               directions.candidate_count <= solver.leaving_candidates_.size() &&
-                               step.tau_cg < margin * directions.clip_window &&
-                               step.tau_cg < margin * directions.cap_step &&
-                               step.tau_overlap * directions.overlap_max < margin * H;
+    const bool sum_from_sums =
+        !directions.any_capped_before && directions.candidate_count <= solver.leaving_candidates_.size() &&
+        step.tau_cg < margin * directions.clip_window && step.tau_cg < margin * directions.cap_step &&
+        step.tau_overlap * directions.overlap_max < margin * H;
     TrialSums trial;
     if (sum_from_sums) {
         // the unlisted free nodes stay free; the listed ones that reach p <= 0 drop out
@@ -721,8 +726,10 @@ TrialSums PolonskyKeerSolver::NormalIteration::trial_sums(const FreeSetGap& gap,
     for (std::size_t c = 0; c < n; ++c) {
         const double g = h[c] + u[c] - gap_mean;
         const Trial node = trial_pressure(p[c], t[c], g, step);
-        if (node.pressure >= H) ++capped;
-        else free_sum += node.pressure;
+        if (node.pressure >= H)
+            ++capped;
+        else
+            free_sum += node.pressure;
         entered += node.entered;
         corrected = corrected || node.corrected;
     }
@@ -752,7 +759,7 @@ LoadScale PolonskyKeerSolver::NormalIteration::load_balance(const TrialSums& tri
 // new pressure with u <- s (u - tau r) and the next free-set sums in the same pass; a pressure
 // capped late makes the pass recompute u = K * p
 PressureChange PolonskyKeerSolver::NormalIteration::update_incrementally(double gap_mean, const StepLength& length,
-                                                                      const LoadScale& scale) {
+                                                                         const LoadScale& scale) {
     const double H = hardness, next_reference = gap_mean;
     const double scale_free = scale.free, tau = length.step.tau_cg;
     NewPressure new_pressure{h, u, t, p, gap_mean, length.step, scale};
@@ -783,7 +790,7 @@ PressureChange PolonskyKeerSolver::NormalIteration::update_incrementally(double 
 // new pressure written to the transform buffer (r is not needed then) for u = K * p, and the
 // next free-set sums in the pass that copies u
 PressureChange PolonskyKeerSolver::NormalIteration::update_by_convolution(double gap_mean, const Step& step,
-                                                                       const LoadScale& scale) {
+                                                                          const LoadScale& scale) {
     const double H = hardness, next_reference = gap_mean;
     NewPressure new_pressure{h, u, t, p, gap_mean, step, scale};
     Convolution& convolution = solver.convolution_;
@@ -923,8 +930,8 @@ ContactResult PolonskyKeerSolver::solve_normal(const Field& separation, const Co
     return next;
 }
 
-void PolonskyKeerSolver::surface_fields(const Field& separation, const Field& pressure, Field* gap,
-                                        Field* displacement, Field* plastic_depression) const {
+void PolonskyKeerSolver::surface_fields(const Field& separation, const Field& pressure, Field* gap, Field* displacement,
+                                        Field* plastic_depression) const {
     const std::size_t n = grid_.size();
     const double* h = separation.data();
     const double* p = pressure.data();

@@ -48,15 +48,17 @@ SamSolver::SamSolver(const Grid& grid, const ElasticPair& materials, int plastic
                        const StressTensor s = patch_stress(SurfaceLoad::pressure, x, y, z, a, b, nu);
                        return SymmetricTensor{s.xx, s.yy, s.zz, s.xy, s.xz, s.yz};
                    }),
-      love_(grid,
-            [&] {
-                std::vector<double> depths;
-                for (int k = 0; k < layers; ++k) depths.push_back((k + 0.5) * max_depth / layers);
-                return depths;
-            }(),
-            plastic_body == 0 ? materials.poisson_ratio_1 : materials.poisson_ratio_2, true) {
+      love_(
+          grid,
+          [&] {
+              std::vector<double> depths;
+              for (int k = 0; k < layers; ++k) depths.push_back((k + 0.5) * max_depth / layers);
+              return depths;
+          }(),
+          plastic_body == 0 ? materials.poisson_ratio_1 : materials.poisson_ratio_2, true) {
     if (plastic_body != 0 && plastic_body != 1) throw std::invalid_argument("SamSolver: plastic body must be 0 or 1");
-    if (!(hardening.strength > 0.0) || hardening.exponent < 0.0 || (hardening.exponent > 0.0 && !(hardening.offset > 0.0)))
+    if (!(hardening.strength > 0.0) || hardening.exponent < 0.0 ||
+        (hardening.exponent > 0.0 && !(hardening.offset > 0.0)))
         throw std::invalid_argument("SamSolver: bad Swift constants");
     for (int k = 0; k < layers; ++k) {
         const double base = yield_profile ? yield_profile(depth(k)) : hardening.yield_stress(0.0);
@@ -116,7 +118,8 @@ double SamSolver::evaluate_stress(const Field& pressure, const SamSettings& sett
         for (int i = 0; i < grid_.nx; ++i)
             for (int j = 0; j < grid_.ny; ++j) {
                 double s[6];
-                for (int c = 0; c < 6; ++c) s[c] = stress_[static_cast<std::size_t>(c)].layers[static_cast<std::size_t>(k)](i, j);
+                for (int c = 0; c < 6; ++c)
+                    s[c] = stress_[static_cast<std::size_t>(c)].layers[static_cast<std::size_t>(k)](i, j);
                 vm(i, j) = von_mises_of(s);
                 const double yield = yield_stress(k, eq(i, j));
                 overshoot = std::max(overshoot, (vm(i, j) - yield) / yield);
@@ -139,7 +142,8 @@ long SamSolver::return_mapping(PlasticState& state) {
                 // sigma_vm - 3 G dl = sigma_y(e0 + dl): g convex and decreasing, Newton from 0
                 // approaches the root from below without overshoot.
                 double increment = 0.0;
-                const double scale_profile = initial_yield_[static_cast<std::size_t>(k)] / (hardening_.strength * hardening_reference_);
+                const double scale_profile =
+                    initial_yield_[static_cast<std::size_t>(k)] / (hardening_.strength * hardening_reference_);
                 for (int n = 0; n < 30; ++n) {
                     const double g = trial - three_g * increment - yield_stress(k, e0 + increment);
                     const double derivative = three_g + scale_profile * hardening_.slope(e0 + increment);
@@ -149,12 +153,14 @@ long SamSolver::return_mapping(PlasticState& state) {
                 }
                 if (!(increment > 0.0)) continue;
                 double s[6];
-                for (int c = 0; c < 6; ++c) s[c] = stress_[static_cast<std::size_t>(c)].layers[static_cast<std::size_t>(k)](i, j);
+                for (int c = 0; c < 6; ++c)
+                    s[c] = stress_[static_cast<std::size_t>(c)].layers[static_cast<std::size_t>(k)](i, j);
                 const double mean = (s[0] + s[1] + s[2]) / 3.0;
                 for (int c = 0; c < 3; ++c) s[c] -= mean;
                 const double factor = 1.5 * increment / trial;
                 for (int c = 0; c < 6; ++c)
-                    state.plastic_strain[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)](i, j) += factor * s[c];
+                    state.plastic_strain[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)](i, j) +=
+                        factor * s[c];
                 eq(i, j) = e0 + increment;
                 ++returned;
             }
@@ -236,8 +242,9 @@ bool SamSolver::solve_contact(const Field& separation, ContactSettings& contact_
     return false;
 }
 
-bool SamSolver::interleaved_step(const Field& separation, const SamSettings& settings, ContactSettings& contact_settings,
-                                 PlasticState& state, Field& pressure, bool& first_solve, SamResult& result) {
+bool SamSolver::interleaved_step(const Field& separation, const SamSettings& settings,
+                                 ContactSettings& contact_settings, PlasticState& state, Field& pressure,
+                                 bool& first_solve, SamResult& result) {
     for (int iteration = 0;; ++iteration) {
         if (!solve_contact(separation, contact_settings, state, pressure, result)) return false;
         auto clock = std::chrono::steady_clock::now();
@@ -348,7 +355,8 @@ SamResult SamSolver::solve(const Field& separation, double previous_load, double
                 const Field difference = residual - previous_residual;
                 const double denominator = (difference * difference).sum();
                 if (denominator > 0.0)
-                    relaxation = std::clamp(-relaxation * (previous_residual * difference).sum() / denominator, 0.05, 1.0);
+                    relaxation =
+                        std::clamp(-relaxation * (previous_residual * difference).sum() / denominator, 0.05, 1.0);
             }
             previous_residual = residual;
             plastic_displacement_ = previous + relaxation * residual;

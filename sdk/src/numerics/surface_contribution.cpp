@@ -30,8 +30,10 @@ void SurfaceContribution::run(NodeContext& context) {
     context.set_scalar("kurtosis", stats.kurtosis);
     context.set_scalar("rms_slope_x", stats.rms_slope_x);
     context.set_scalar("rms_slope_y", stats.rms_slope_y);
-    if (std::isfinite(stats.correlation_length_x)) context.set_scalar("correlation_length_x", stats.correlation_length_x);
-    if (std::isfinite(stats.correlation_length_y)) context.set_scalar("correlation_length_y", stats.correlation_length_y);
+    if (std::isfinite(stats.correlation_length_x))
+        context.set_scalar("correlation_length_x", stats.correlation_length_x);
+    if (std::isfinite(stats.correlation_length_y))
+        context.set_scalar("correlation_length_y", stats.correlation_length_y);
     context.set_scalar("max_peak_height", stats.max_peak_height);
     context.set_scalar("max_valley_depth", stats.max_valley_depth);
 }

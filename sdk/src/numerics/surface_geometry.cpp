@@ -7,7 +7,9 @@
 namespace tribosim::numerics {
 namespace {
 
-double curvature(double radius) { return std::isinf(radius) ? 0.0 : 1.0 / radius; }
+double curvature(double radius) {
+    return std::isinf(radius) ? 0.0 : 1.0 / radius;
+}
 
 // Radius of the circular section for the exact profile and the squared distance entering it.
 struct ExactSection {
@@ -31,8 +33,7 @@ ExactSection exact_section(const QuadricProfile& profile, double dx, double dy) 
 double quadric_height(const QuadricProfile& profile, double x, double y) {
     const double dx = x - profile.placement.centre_x;
     const double dy = y - profile.placement.centre_y;
-    if (!profile.exact)
-        return -0.5 * (dx * dx * curvature(profile.radius_x) + dy * dy * curvature(profile.radius_y));
+    if (!profile.exact) return -0.5 * (dx * dx * curvature(profile.radius_x) + dy * dy * curvature(profile.radius_y));
     const ExactSection section = exact_section(profile, dx, dy);
     if (std::isinf(section.radius)) return 0.0;
     const double radius_squared = section.radius * section.radius;
@@ -56,8 +57,10 @@ double max_distance_from_apex(const Grid& grid, const QuadricProfile& profile) {
             const double dx = grid.x(i) - profile.placement.centre_x;
             const double dy = grid.y(j) - profile.placement.centre_y;
             double distance_squared = dx * dx + dy * dy;
-            if (std::isinf(profile.radius_y)) distance_squared = dx * dx;
-            else if (std::isinf(profile.radius_x)) distance_squared = dy * dy;
+            if (std::isinf(profile.radius_y))
+                distance_squared = dx * dx;
+            else if (std::isinf(profile.radius_x))
+                distance_squared = dy * dy;
             worst = std::max(worst, std::sqrt(distance_squared));
         }
     return worst;

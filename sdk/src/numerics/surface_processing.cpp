@@ -65,7 +65,8 @@ double remove_mean(Field& height) {
 
 Field moving_average_resample(const Field& height, double dx_in, double dy_in, double dx_out, double dy_out) {
     if (dx_out < dx_in * (1.0 - 1e-9) || dy_out < dy_in * (1.0 - 1e-9))
-        throw std::invalid_argument("moving-average resampling needs an output pixel at least as large as the input pixel");
+        throw std::invalid_argument(
+            "moving-average resampling needs an output pixel at least as large as the input pixel");
     const auto weights_x = box_weights(static_cast<int>(height.rows()), dx_in, dx_out);
     const auto weights_y = box_weights(static_cast<int>(height.cols()), dy_in, dy_out);
     // separable: first along y for every input row, then along x

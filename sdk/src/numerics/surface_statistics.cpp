@@ -105,7 +105,8 @@ std::vector<double> axis_autocorrelation(const Field& height, int axis, int max_
     const double variance = lagged_product_mean(centred, axis, 0, periodic);
     std::vector<double> acf;
     acf.reserve(max_lag + 1);
-    for (int lag = 0; lag <= max_lag; ++lag) acf.push_back(lagged_product_mean(centred, axis, lag, periodic) / variance);
+    for (int lag = 0; lag <= max_lag; ++lag)
+        acf.push_back(lagged_product_mean(centred, axis, lag, periodic) / variance);
     return acf;
 }
 

@@ -6,8 +6,8 @@
 
 namespace tribosim::numerics {
 
-std::vector<WearShare> wear_shares(const Scene& scene, const std::string& worn, double split,
-                                   const std::string& prefix, const std::string& parameter) {
+std::vector<WearShare> wear_shares(const Scene& scene, const std::string& worn, double split, const std::string& prefix,
+                                   const std::string& parameter) {
     int index;
     try {
         index = scene.body_index(worn);

@@ -12,8 +12,9 @@
 
 namespace {
 const tribosim::PluginInfo* mismatched_info() {
-    static const tribosim::PluginInfo info{BROKEN_ABI_VERSION, sizeof(tribosim::PluginInfo), "contact", BROKEN_NAME,
-                                           "1.0.0", "wrong ABI (test)", &broken::no_schema, &broken::no_instance};
+    static const tribosim::PluginInfo info{
+        BROKEN_ABI_VERSION, sizeof(tribosim::PluginInfo), "contact",           BROKEN_NAME, "1.0.0",
+        "wrong ABI (test)", &broken::no_schema,           &broken::no_instance};
     return &info;
 }
 }  // namespace

@@ -9,6 +9,8 @@ inline const tribosim::ParameterSchema& no_schema() {
     static const tribosim::ParameterSchema schema;
     return schema;
 }
-inline std::unique_ptr<tribosim::Plugin> no_instance() { return nullptr; }
+inline std::unique_ptr<tribosim::Plugin> no_instance() {
+    return nullptr;
+}
 
 }  // namespace broken

@@ -4,9 +4,14 @@
 
 namespace {
 const tribosim::PluginInfo* wrong_size_info() {
-    static const tribosim::PluginInfo info{tribosim::kAbiVersion, sizeof(tribosim::PluginInfo) + 8, "contact",
-                                           "contact.test_info_size", "1.0.0", "wrong info size (test)",
-                                           &broken::no_schema, &broken::no_instance};
+    static const tribosim::PluginInfo info{tribosim::kAbiVersion,
+                                           sizeof(tribosim::PluginInfo) + 8,
+                                           "contact",
+                                           "contact.test_info_size",
+                                           "1.0.0",
+                                           "wrong info size (test)",
+                                           &broken::no_schema,
+                                           &broken::no_instance};
     return &info;
 }
 }  // namespace

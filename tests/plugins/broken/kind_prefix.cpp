@@ -3,9 +3,14 @@
 
 namespace {
 const tribosim::PluginInfo* kind_prefix_info() {
-    static const tribosim::PluginInfo info{tribosim::kAbiVersion, sizeof(tribosim::PluginInfo), "contact",
-                                           "friction.test_kind_prefix", "1.0.0", "name and kind disagree (test)",
-                                           &broken::no_schema, &broken::no_instance};
+    static const tribosim::PluginInfo info{tribosim::kAbiVersion,
+                                           sizeof(tribosim::PluginInfo),
+                                           "contact",
+                                           "friction.test_kind_prefix",
+                                           "1.0.0",
+                                           "name and kind disagree (test)",
+                                           &broken::no_schema,
+                                           &broken::no_instance};
     return &info;
 }
 }  // namespace

@@ -4,9 +4,9 @@
 
 namespace {
 const tribosim::PluginInfo* misnamed_info() {
-    static const tribosim::PluginInfo info{tribosim::kAbiVersion, sizeof(tribosim::PluginInfo), "contact",
-                                           "contact.test_other_name", "1.0.0", "misnamed (test)",
-                                           &broken::no_schema, &broken::no_instance};
+    static const tribosim::PluginInfo info{
+        tribosim::kAbiVersion, sizeof(tribosim::PluginInfo), "contact",           "contact.test_other_name", "1.0.0",
+        "misnamed (test)",     &broken::no_schema,           &broken::no_instance};
     return &info;
 }
 }  // namespace

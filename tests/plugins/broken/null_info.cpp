@@ -2,7 +2,9 @@
 #include "broken_info.hpp"
 
 namespace {
-const tribosim::PluginInfo* null_info() { return nullptr; }
+const tribosim::PluginInfo* null_info() {
+    return nullptr;
+}
 }  // namespace
 
 BOOST_DLL_ALIAS(null_info, tribosim_plugin_info)

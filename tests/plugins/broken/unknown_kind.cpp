@@ -3,9 +3,14 @@
 
 namespace {
 const tribosim::PluginInfo* unknown_kind_info() {
-    static const tribosim::PluginInfo info{tribosim::kAbiVersion, sizeof(tribosim::PluginInfo), "lubricant",
-                                           "lubricant.test_unknown_kind", "1.0.0", "unknown kind (test)",
-                                           &broken::no_schema, &broken::no_instance};
+    static const tribosim::PluginInfo info{tribosim::kAbiVersion,
+                                           sizeof(tribosim::PluginInfo),
+                                           "lubricant",
+                                           "lubricant.test_unknown_kind",
+                                           "1.0.0",
+                                           "unknown kind (test)",
+                                           &broken::no_schema,
+                                           &broken::no_instance};
     return &info;
 }
 }  // namespace

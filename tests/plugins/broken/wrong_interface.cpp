@@ -10,12 +10,14 @@ public:
     void run(tribosim::NodeContext&) override {}
 };
 
-std::unique_ptr<tribosim::Plugin> make_friction() { return std::make_unique<NotAContact>(); }
+std::unique_ptr<tribosim::Plugin> make_friction() {
+    return std::make_unique<NotAContact>();
+}
 
 const tribosim::PluginInfo* wrong_interface_info() {
-    static const tribosim::PluginInfo info{tribosim::kAbiVersion, sizeof(tribosim::PluginInfo), "contact",
-                                           "contact.test_wrong_interface", "1.0.0", "wrong interface (test)",
-                                           &broken::no_schema, &make_friction};
+    static const tribosim::PluginInfo info{
+        tribosim::kAbiVersion,    sizeof(tribosim::PluginInfo), "contact",     "contact.test_wrong_interface", "1.0.0",
+        "wrong interface (test)", &broken::no_schema,           &make_friction};
     return &info;
 }
 }  // namespace

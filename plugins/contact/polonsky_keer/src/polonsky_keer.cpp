@@ -32,17 +32,18 @@ public:
                     {0.0})
             .number("friction", "1", "friction coefficient mu where no friction_coefficient field is produced", 0.0,
                     {0.0, 10.0})
-            .boolean("shear_coupling", "include the normal displacement due to the traction q = mu p (dissimilar materials)",
-                     false)
+            .boolean("shear_coupling",
+                     "include the normal displacement due to the traction q = mu p (dissimilar materials)", false)
             .number("contact_length", "m",
                     "line contact: length of the real contact along y; the mesh carries load * L_mesh / "
                     "contact_length. 0: the load is the load on the mesh",
                     0.0, {0.0})
             .boolean("warm_start", "start from the previous increment's pressure", true)
-            .boolean("preconditioned",
-                     "precondition the conjugate gradient with the inverse Boussinesq operator E* |k| / 2 (Vollebregt "
-                     "2014): same solution, 2-5 times fewer iterations (with a hardness cap checked by the plain iteration)",
-                     true)
+            .boolean(
+                "preconditioned",
+                "precondition the conjugate gradient with the inverse Boussinesq operator E* |k| / 2 (Vollebregt "
+                "2014): same solution, 2-5 times fewer iterations (with a hardness cap checked by the plain iteration)",
+                true)
             .string("direction_update",
                     "conjugate direction across contact-set changes: polak_ribiere (continued, Vollebregt 2014 "
                     "bound-constrained CG) or restart (steepest descent after each change, Polonsky & Keer 1999)",
@@ -75,10 +76,12 @@ public:
             if (hardness == 0.0) {
                 for (const Body& body : scene.bodies)
                     if (body.material.hardness > 0.0)
-                        hardness = hardness == 0.0 ? body.material.hardness : std::min(hardness, body.material.hardness);
+                        hardness =
+                            hardness == 0.0 ? body.material.hardness : std::min(hardness, body.material.hardness);
             }
             if (!(hardness > 0.0))
-                throw ParameterError("hardness", "hardness_cap needs a hardness: set the parameter or a material hardness");
+                throw ParameterError("hardness",
+                                     "hardness_cap needs a hardness: set the parameter or a material hardness");
             settings_.hardness = hardness;
         } else if (params.number("hardness") != 0.0) {
             throw ParameterError("hardness", "is used only with hardness_cap = true");
@@ -113,8 +116,9 @@ public:
     void run(NodeContext& context) override {
         const Grid& grid = scene_.grid;
         if (!solver_) {
-            numerics::ElasticPair pair{scene_.bodies[0].material.youngs_modulus, scene_.bodies[0].material.poisson_ratio,
-                                       scene_.bodies[1].material.youngs_modulus, scene_.bodies[1].material.poisson_ratio};
+            numerics::ElasticPair pair{
+                scene_.bodies[0].material.youngs_modulus, scene_.bodies[0].material.poisson_ratio,
+                scene_.bodies[1].material.youngs_modulus, scene_.bodies[1].material.poisson_ratio};
             solver_ = std::make_unique<numerics::PolonskyKeerSolver>(grid, pair);
         }
         // the permanent depression at the start of this increment (unchanged by coupling passes)
@@ -142,8 +146,8 @@ public:
         if (have_friction_field) settings.friction = &checked(context, "friction_coefficient");
 
         Field& pressure = context.output("pressure");
-        settings.warm_start = warm_start_ && pressure.size() == static_cast<Eigen::Index>(grid.size()) &&
-                              pressure.maxCoeff() > 0.0;
+        settings.warm_start =
+            warm_start_ && pressure.size() == static_cast<Eigen::Index>(grid.size()) && pressure.maxCoeff() > 0.0;
         const numerics::ContactResult result = solver_->solve(separation_, settings, pressure);
 
         Field& gap = context.output("gap");
@@ -153,14 +157,17 @@ public:
         if (plastic != nullptr) *plastic += *plastic_base;
         context.output("contact_mask") = (pressure > 0.0).cast<double>();
         Field& shear = context.output("shear_traction");
-        if (have_friction_field) shear = *settings.friction * pressure;
-        else shear = settings.friction_coefficient * pressure;
+        if (have_friction_field)
+            shear = *settings.friction * pressure;
+        else
+            shear = settings.friction_coefficient * pressure;
 
         // scalars
         const double cell_area = grid.cell_area();
         const double contact_area = static_cast<double>(result.contact_points) * cell_area;
         context.set_scalar("load", result.load / mesh_fraction);
-        if (grid.boundary == Boundary::line_contact) context.set_scalar("load_per_length", result.load / grid.length_y());
+        if (grid.boundary == Boundary::line_contact)
+            context.set_scalar("load_per_length", result.load / grid.length_y());
         context.set_scalar("max_pressure", pressure.maxCoeff());
         context.set_scalar("mean_pressure", contact_area > 0.0 ? result.load / contact_area : 0.0);
         context.set_scalar("contact_area", contact_area);
@@ -170,13 +177,14 @@ public:
         context.set_scalar("iterations", result.iterations);
         context.set_scalar("residual", result.residual);
         if (hardness_cap_)
-            context.set_scalar("plastic_fraction",
-                               result.contact_points > 0 ? static_cast<double>(result.capped_points) / result.contact_points : 0.0);
+            context.set_scalar(
+                "plastic_fraction",
+                result.contact_points > 0 ? static_cast<double>(result.capped_points) / result.contact_points : 0.0);
         context.report_convergence(result.iterations, result.residual, result.converged);
         if (!result.converged)
-            throw ConvergenceError("contact.polonsky_keer did not reach tolerance " + std::to_string(settings.tolerance) +
-                                       " in " + std::to_string(result.iterations) + " iterations (residual " +
-                                       std::to_string(result.residual) + ")",
+            throw ConvergenceError("contact.polonsky_keer did not reach tolerance " +
+                                       std::to_string(settings.tolerance) + " in " + std::to_string(result.iterations) +
+                                       " iterations (residual " + std::to_string(result.residual) + ")",
                                    result.iterations, result.residual);
     }
 
@@ -215,4 +223,3 @@ private:
 TRIBOSIM_PLUGIN(PolonskyKeerContact, "polonsky_keer", "1.0.0",
                 "Elastic rough-surface normal contact: Polonsky-Keer conjugate gradient with DC-FFT, hardness cap, "
                 "line-contact compensation")
-

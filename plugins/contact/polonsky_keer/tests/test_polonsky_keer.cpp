@@ -81,7 +81,8 @@ TEST_CASE("Line contact: load per contact length scaled to the mesh (Paper C eq.
     context.fields["height.upper"] = cap_height(grid, radius, true);
     const double contact_length = 3.4e-3;
     context.load_value = load_per_length * contact_length;
-    auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"contact_length", contact_length}}, context.scene());
+    auto node =
+        configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"contact_length", contact_length}}, context.scene());
     node->run(context);
     CHECK(context.converged);
     CHECK(context.scalar("load") == Approx(context.load_value).epsilon(1e-10));
@@ -91,7 +92,8 @@ TEST_CASE("Line contact: load per contact length scaled to the mesh (Paper C eq.
     CHECK(context.scalar("contact_width") == Approx(2.0 * b).margin(2.0 * grid.dx));
 }
 
-TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over increments, clear errors", "[contact.polonsky_keer]") {
+TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over increments, clear errors",
+          "[contact.polonsky_keer]") {
     Material soft = steel();
     soft.hardness = 0.5e9;
     TestContext context(make_scene(48, 48, 2e-6, Boundary::non_periodic, steel(), soft));
@@ -113,7 +115,7 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     node->run(context);
     REQUIRE(context.converged);
     const Field second = context.fields.at("plastic_displacement");
-    CHECK((second - first).minCoeff() >= 0.0);                      // permanent: never decreases
+    CHECK((second - first).minCoeff() >= 0.0);                     // permanent: never decreases
     CHECK((second - first).maxCoeff() < 0.05 * first.maxCoeff());  // little new plastic flow
     // a coupled group runs the node again in the same increment: the depression of the start of
     // the increment is the base again, so the new plastic flow is not added twice
@@ -126,8 +128,7 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     CHECK_THROWS_WITH(node->run(context), Catch::Contains("exceeds hardness x domain area"));
     // cap without any hardness
     TestContext plain(make_scene(16, 16, 1e-6, Boundary::non_periodic, steel(), steel()));
-    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness_cap", true}}, plain.scene()),
-                    ParameterError);
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness_cap", true}}, plain.scene()), ParameterError);
 }
 
 TEST_CASE("Parameter combinations that make no sense are rejected", "[contact.polonsky_keer]") {
@@ -135,10 +136,8 @@ TEST_CASE("Parameter combinations that make no sense are rejected", "[contact.po
     CHECK_THROWS_AS(configured_plugin<ContactModel>({{"control", std::string("approach")}}, line.scene()),
                     ParameterError);
     TestContext point(make_scene(16, 16, 1e-6, Boundary::non_periodic, steel(), steel()));
-    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"contact_length", 1e-3}}, point.scene()),
-                    ParameterError);
-    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness", 1e9}}, point.scene()),
-                    ParameterError);
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"contact_length", 1e-3}}, point.scene()), ParameterError);
+    CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness", 1e9}}, point.scene()), ParameterError);
 }
 
 TEST_CASE("Lagged wear depth lowers the worn body", "[contact.polonsky_keer]") {
@@ -204,7 +203,8 @@ TEST_CASE("Friction field and non-convergence are reported", "[contact.polonsky_
     CHECK((context.fields.at("shear_traction") - 0.25 * pressure).abs().maxCoeff() == 0.0);
 }
 
-TEST_CASE("Both direction updates give the same Hertz pressure; only those two are accepted", "[contact.polonsky_keer]") {
+TEST_CASE("Both direction updates give the same Hertz pressure; only those two are accepted",
+          "[contact.polonsky_keer]") {
     const double radius = 0.01, load = 10.0;
     const double a = std::cbrt(3.0 * load * radius / (4.0 * 210e9 / (2.0 * (1.0 - 0.09))));
     TestContext context(make_scene(48, 48, 2.5 * a / 48, Boundary::non_periodic, steel(), steel()));
@@ -213,7 +213,8 @@ TEST_CASE("Both direction updates give the same Hertz pressure; only those two a
     Field pressures[2];
     int k = 0;
     for (const char* update : {"restart", "polak_ribiere"}) {
-        auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"direction_update", std::string(update)}}, context.scene());
+        auto node = configured_plugin<ContactModel>({{"tolerance", 1e-12}, {"direction_update", std::string(update)}},
+                                                    context.scene());
         node->run(context);
         REQUIRE(context.converged);
         CHECK(context.scalar("load") == Approx(load).epsilon(1e-10));

@@ -18,7 +18,8 @@ class PrescribedContact : public ContactModel {
 public:
     static ParameterSchema schema() {
         return ParameterSchema()
-            .string("shape", "uniform: rectangle; hertz: Hertz ellipse (line contact: Hertz strip); file: read from `file`",
+            .string("shape",
+                    "uniform: rectangle; hertz: Hertz ellipse (line contact: Hertz strip); file: read from `file`",
                     "hertz", {"uniform", "hertz", "file"})
             .number("half_width_x", "m", "half-width of the rectangle / semi-axis a of the ellipse along x", 0.0, {0.0})
             .number("half_width_y", "m", "half-width / semi-axis b along y (ignored for a line contact)", 0.0, {0.0})
@@ -66,7 +67,8 @@ public:
             pressure = from_file_;
         } else if (shape_ == "uniform") {
             // exact covered fraction of each cell, so the load is exact
-            const double level = level_ > 0.0 ? level_ : context.load() / (line ? 2.0 * a_ * grid_.length_y() : 4.0 * a_ * b_);
+            const double level =
+                level_ > 0.0 ? level_ : context.load() / (line ? 2.0 * a_ * grid_.length_y() : 4.0 * a_ * b_);
             for (int i = 0; i < grid_.nx; ++i) {
                 const double fx = overlap(grid_.x(i) - centre_x_, 0.5 * grid_.dx, a_) / grid_.dx;
                 for (int j = 0; j < grid_.ny; ++j) {

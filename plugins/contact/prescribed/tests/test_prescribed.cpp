@@ -21,11 +21,11 @@ TEST_CASE("Uniform rectangle carries exactly the load", "[contact.prescribed]") 
     context.load_value = 2.0;
     auto node = testing::linked_plugin<ContactModel>();
     // half-widths not on cell boundaries: partial cells get their covered share
-    node->configure(make_params(testing::linked_schema(), {{"shape", std::string("uniform")},
-                                                             {"half_width_x", 7.3e-6},
-                                                             {"half_width_y", 4.6e-6},
-                                                             {"friction", 0.2}}),
-                   context.scene());
+    node->configure(
+        make_params(
+            testing::linked_schema(),
+            {{"shape", std::string("uniform")}, {"half_width_x", 7.3e-6}, {"half_width_y", 4.6e-6}, {"friction", 0.2}}),
+        context.scene());
     node->run(context);
     CHECK(context.scalar("load") == Approx(2.0).epsilon(1e-12));
     CHECK(context.scalar("max_pressure") == Approx(2.0 / (4.0 * 7.3e-6 * 4.6e-6)).epsilon(1e-12));
@@ -43,7 +43,7 @@ TEST_CASE("Hertz ellipse and strip: p0 and load", "[contact.prescribed]") {
     node->run(context);
     const double p0 = 3.0 * load / (2.0 * std::numbers::pi * a * b);
     CHECK(context.scalar("max_pressure") == Approx(p0).epsilon(2e-4));  // nearest cell centre at dx/2
-    CHECK(context.scalar("load") == Approx(load).epsilon(5e-3));       // midpoint sampling of a sqrt edge
+    CHECK(context.scalar("load") == Approx(load).epsilon(5e-3));        // midpoint sampling of a sqrt edge
     CHECK(context.scalar("contact_width") == Approx(2.0 * a).margin(1e-6));
 
     TestContext line(make_scene(100, 8, 1e-6, Boundary::line_contact, steel(), steel()));
@@ -63,9 +63,10 @@ TEST_CASE("Pressure from text and .npy files", "[contact.prescribed]") {
         text << "# pressure in Pa\n1e6, 2e6, 3e6\n\n4e6 5e6 6e6\n";
     }
     auto node = testing::linked_plugin<ContactModel>();
-    node->configure(make_params(testing::linked_schema(),
-                               {{"shape", std::string("file")}, {"file", std::string("prescribed_test.csv")}, {"scale", 2.0}}),
-                   context.scene());
+    node->configure(
+        make_params(testing::linked_schema(),
+                    {{"shape", std::string("file")}, {"file", std::string("prescribed_test.csv")}, {"scale", 2.0}}),
+        context.scene());
     node->run(context);
     CHECK(context.fields.at("pressure")(1, 2) == 12e6);
     CHECK(context.scalar("load") == Approx(42e6 * 1e-12).epsilon(1e-12));
@@ -83,26 +84,28 @@ TEST_CASE("Pressure from text and .npy files", "[contact.prescribed]") {
     }
     auto from_npy = testing::linked_plugin<ContactModel>();
     from_npy->configure(make_params(testing::linked_schema(),
-                                   {{"shape", std::string("file")}, {"file", std::string("prescribed_test.npy")}}),
-                       context.scene());
+                                    {{"shape", std::string("file")}, {"file", std::string("prescribed_test.npy")}}),
+                        context.scene());
     from_npy->run(context);
     CHECK(context.fields.at("pressure")(0, 1) == 2.0);
     CHECK(context.fields.at("pressure")(1, 0) == 4.0);
     // wrong size, ragged rows
     TestContext bigger(make_scene(4, 4, 1e-6, Boundary::non_periodic, steel(), steel()));
     auto wrong = testing::linked_plugin<ContactModel>();
-    CHECK_THROWS_AS(wrong->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")},
-                                                                              {"file", std::string("prescribed_test.csv")}}),
-                                    bigger.scene()),
-                    ParameterError);
+    CHECK_THROWS_AS(
+        wrong->configure(make_params(testing::linked_schema(),
+                                     {{"shape", std::string("file")}, {"file", std::string("prescribed_test.csv")}}),
+                         bigger.scene()),
+        ParameterError);
     {
         std::ofstream text("prescribed_ragged.csv");
         text << "1 2 3\n4 5\n";
     }
-    CHECK_THROWS_WITH(wrong->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")},
-                                                                                {"file", std::string("prescribed_ragged.csv")}}),
-                                      context.scene()),
-                      Catch::Contains("prescribed_ragged.csv:2"));
+    CHECK_THROWS_WITH(
+        wrong->configure(make_params(testing::linked_schema(),
+                                     {{"shape", std::string("file")}, {"file", std::string("prescribed_ragged.csv")}}),
+                         context.scene()),
+        Catch::Contains("prescribed_ragged.csv:2"));
     std::remove("prescribed_test.csv");
     std::remove("prescribed_test.npy");
     std::remove("prescribed_ragged.csv");
@@ -112,6 +115,7 @@ TEST_CASE("Missing geometry is a parameter error", "[contact.prescribed]") {
     TestContext context(make_scene(8, 8, 1e-6, Boundary::non_periodic, steel(), steel()));
     auto node = testing::linked_plugin<ContactModel>();
     CHECK_THROWS_AS(node->configure(make_params(testing::linked_schema(), {}), context.scene()), ParameterError);
-    CHECK_THROWS_AS(node->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")}}), context.scene()),
-                    ParameterError);
+    CHECK_THROWS_AS(
+        node->configure(make_params(testing::linked_schema(), {{"shape", std::string("file")}}), context.scene()),
+        ParameterError);
 }

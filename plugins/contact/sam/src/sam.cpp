@@ -74,7 +74,8 @@ public:
             }
         }
         if (scene.grid.boundary != Boundary::non_periodic)
-            throw ParameterError("body", "contact.sam supports non_periodic grids only (the eigenstrain zone is isolated)");
+            throw ParameterError("body",
+                                 "contact.sam supports non_periodic grids only (the eigenstrain zone is isolated)");
         const Material& m1 = scene.bodies[0].material;
         const Material& m2 = scene.bodies[1].material;
         for (const Material* m : {&m1, &m2})
@@ -128,9 +129,14 @@ public:
             optional_reads.push_back("wear_depth." + b.name);
         }
         optional_reads.push_back("friction_coefficient");
-        std::vector<std::string> writes{"pressure",     "gap",        "normal_displacement",
-                                        "contact_mask", "shear_traction", "plastic_displacement",
-                                        "equivalent_plastic_strain", "von_mises"};
+        std::vector<std::string> writes{"pressure",
+                                        "gap",
+                                        "normal_displacement",
+                                        "contact_mask",
+                                        "shear_traction",
+                                        "plastic_displacement",
+                                        "equivalent_plastic_strain",
+                                        "von_mises"};
         writes.insert(writes.end(), std::begin(kPlasticStrainNames), std::end(kPlasticStrainNames));
         return {.optional_reads = optional_reads, .writes = writes};
     }
@@ -225,7 +231,8 @@ void SamContact::run(NodeContext& context) {
     separation_ = heights.maxCoeff() - heights;
 
     numerics::SamSettings settings = settings_;
-    settings.friction_field = context.has_field("friction_coefficient") ? &context.field("friction_coefficient") : nullptr;
+    settings.friction_field =
+        context.has_field("friction_coefficient") ? &context.field("friction_coefficient") : nullptr;
     state_ = start_state_;
     const double load = context.load();
     if (!(load >= 0.0) || !std::isfinite(load)) throw InputError("loop.load", "contact.sam needs a load >= 0 N");
@@ -242,8 +249,8 @@ void SamContact::run(NodeContext& context) {
     if (!result.converged) {
         const double residual = result.strain_limit_exceeded ? result.max_equivalent_plastic_strain
                                 : result.failure.find("plasticity") != std::string::npos ? result.yield_residual
-                                : result.failure.find("settle") != std::string::npos ? result.contact_change
-                                                                                      : result.contact.residual;
+                                : result.failure.find("settle") != std::string::npos     ? result.contact_change
+                                                                                         : result.contact.residual;
         context.report_convergence(result.plastic_iterations, residual, false);
         throw ConvergenceError("contact.sam: " + result.failure + " (residual " + format(residual) + ", " +
                                    std::to_string(result.plastic_iterations) + " plastic iterations, " +
@@ -263,8 +270,7 @@ void SamContact::run(NodeContext& context) {
     }
     if (result.zone_at_bottom)
         context.warn("the plastic zone reaches the deepest layer: increase max_depth (the strains below are missing)");
-    if (result.zone_at_edge)
-        context.warn("the plastic zone reaches the grid edge: enlarge the grid");
+    if (result.zone_at_edge) context.warn("the plastic zone reaches the grid edge: enlarge the grid");
     if (!result.plastic)
         context.debug("elastic: max von Mises / yield stress = " + format(solver_->elastic_yield_ratio()) +
                       " <= 1 + tolerance, no plasticity loop");
@@ -280,7 +286,8 @@ void SamContact::write_outputs(NodeContext& context, const numerics::SamResult& 
     context.output("normal_displacement") = solver_->elastic_displacement();
     Field& mask = context.output("contact_mask");
     mask = (pressure_ > 0.0).cast<double>();
-    const Field* friction = context.has_field("friction_coefficient") ? &context.field("friction_coefficient") : nullptr;
+    const Field* friction =
+        context.has_field("friction_coefficient") ? &context.field("friction_coefficient") : nullptr;
     Field& shear = context.output("shear_traction");
     // acts on the second body along +x (q = mu p in the sliding direction)
     if (friction)

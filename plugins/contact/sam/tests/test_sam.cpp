@@ -90,7 +90,10 @@ double max_over(const VolumeField& v) {
 
 class LinearProfile final : public HardnessProfile {
 public:
-    LinearProfile(double surface, double bulk, double thickness) : surface_(surface), bulk_(bulk), thickness_(thickness) {}
+    LinearProfile(double surface, double bulk, double thickness)
+        : surface_(surface),
+          bulk_(bulk),
+          thickness_(thickness) {}
     void configure(const Params&, const Scene&) override {}
     double hardness(double depth) const override { return 3.0 * yield_stress(depth); }
     double yield_stress(double depth) const override {
@@ -167,7 +170,8 @@ TEST_CASE("contact.sam: the converged state lies on the yield surface where it y
     // the solver's yield surface: the Swift law scaled to the layer's initial yield stress B C^n
     const numerics::SwiftHardening swift;
     const auto yield_stress = [&](double strain) {
-        return swift.yield_stress(0.0) * swift.yield_stress(strain) / (swift.strength * std::pow(swift.offset, swift.exponent));
+        return swift.yield_stress(0.0) * swift.yield_stress(strain) /
+               (swift.strength * std::pow(swift.offset, swift.exponent));
     };
     const VolumeField& eq = c.volume("equivalent_plastic_strain");
     const VolumeField& vm = c.volume("von_mises");
@@ -177,7 +181,8 @@ TEST_CASE("contact.sam: the converged state lies on the yield surface where it y
             for (int j = 0; j < 24; ++j) {
                 const double yield = yield_stress(eq.layers[k](i, j));
                 worst_outside = std::max(worst_outside, vm.layers[k](i, j) / yield - 1.0);
-                if (eq.layers[k](i, j) > 0.0) worst_plastic = std::max(worst_plastic, std::abs(vm.layers[k](i, j) / yield - 1.0));
+                if (eq.layers[k](i, j) > 0.0)
+                    worst_plastic = std::max(worst_plastic, std::abs(vm.layers[k](i, j) / yield - 1.0));
                 trace += c.volume("plastic_strain.xx").layers[k](i, j) + c.volume("plastic_strain.yy").layers[k](i, j) +
                          c.volume("plastic_strain.zz").layers[k](i, j);
                 magnitude += eq.layers[k](i, j);
@@ -218,7 +223,8 @@ TEST_CASE("contact.sam: plastic strain is carried between increments") {
     stepped->context.load_value = f2;
     stepped->node->run(stepped->context);
     CHECK(stepped->context.scalar("max_equivalent_plastic_strain") == Approx(second).epsilon(1e-3));
-    CHECK(stepped->context.scalar("residual_depth") == Approx(incremental->context.scalar("residual_depth")).epsilon(1e-3));
+    CHECK(stepped->context.scalar("residual_depth") ==
+          Approx(incremental->context.scalar("residual_depth")).epsilon(1e-3));
 }
 
 TEST_CASE("contact.sam: friction moves the plastic zone towards the surface") {
@@ -231,7 +237,8 @@ TEST_CASE("contact.sam: friction moves the plastic zone towards the surface") {
         setup->context.load_value = load;
         setup->node->run(setup->context);
         depth[index++] = setup->context.scalar("depth_max_equivalent_plastic_strain");
-        CHECK(setup->context.field("shear_traction").maxCoeff() == Approx(mu * setup->context.field("pressure").maxCoeff()));
+        CHECK(setup->context.field("shear_traction").maxCoeff() ==
+              Approx(mu * setup->context.field("pressure").maxCoeff()));
     }
     const double a = hertz.contact_radius(load);
     CHECK(depth[0] > 0.35 * a);

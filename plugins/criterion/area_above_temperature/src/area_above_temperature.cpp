@@ -20,7 +20,7 @@ private:
     double critical_temperature_ = 0.0;  // K
     double fraction_ = 0.1;
     bool latch_ = true;
-    double cell_area_ = 0.0;             // m^2
+    double cell_area_ = 0.0;  // m^2
     std::vector<std::string> temperature_fields_;
     Field temperature_;
     numerics::FailureLatch failure_latch_;
@@ -30,8 +30,8 @@ ParameterSchema AreaAboveTemperature::schema() {
     return ParameterSchema()
         .number("critical_temperature", "K", "critical temperature of the boundary layer", std::nullopt,
                 {0.0, std::numeric_limits<double>::infinity(), true})
-        .number("fraction", "1", "contact-area fraction above the critical temperature at which the contact fails",
-                0.1, {0.0, 1.0, true})
+        .number("fraction", "1", "contact-area fraction above the critical temperature at which the contact fails", 0.1,
+                {0.0, 1.0, true})
         .string("body", "whose surface temperature counts: \"both\" (the maximum) or a body name", "both")
         .boolean("latch", "keep failed = 1 after the first failed increment of a run", true);
 }

@@ -32,7 +32,9 @@ void FrictionAbove::configure(const Params& params, const Scene&) {
     failure_latch_ = {};
 }
 
-NodeIo FrictionAbove::io() const { return {.reads = {"friction_coefficient", "pressure"}}; }
+NodeIo FrictionAbove::io() const {
+    return {.reads = {"friction_coefficient", "pressure"}};
+}
 
 void FrictionAbove::run(NodeContext& context) {
     const Field& friction = context.field("friction_coefficient");

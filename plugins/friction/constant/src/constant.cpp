@@ -19,9 +19,13 @@ ParameterSchema ConstantFriction::schema() {
     return ParameterSchema().number("mu", "1", "coefficient of friction", 0.1, {0.0});
 }
 
-void ConstantFriction::configure(const Params& params, const Scene&) { friction_ = params.number("mu"); }
+void ConstantFriction::configure(const Params& params, const Scene&) {
+    friction_ = params.number("mu");
+}
 
-NodeIo ConstantFriction::io() const { return {.writes = {"friction_coefficient"}}; }
+NodeIo ConstantFriction::io() const {
+    return {.writes = {"friction_coefficient"}};
+}
 
 void ConstantFriction::run(NodeContext& context) {
     context.output("friction_coefficient").setConstant(friction_);
@@ -31,5 +35,4 @@ void ConstantFriction::run(NodeContext& context) {
 }  // namespace
 }  // namespace tribosim::friction
 
-TRIBOSIM_PLUGIN(tribosim::friction::ConstantFriction, "constant", "1.0.0",
-                "uniform coefficient of friction")
+TRIBOSIM_PLUGIN(tribosim::friction::ConstantFriction, "constant", "1.0.0", "uniform coefficient of friction")

@@ -113,12 +113,12 @@ TEST_CASE("thermal switch mean friction is load weighted, fractions count contac
 TEST_CASE("thermal switch rejects inconsistent parameters", "[friction.thermal_switch]") {
     Scene scene = pin_disk_scene(2, 2);
     auto law = testing::linked_plugin<FrictionLaw>();
+    CHECK_THROWS_AS(
+        law->configure(make_params(testing::linked_schema(), {{"critical_temperature", kCritical}, {"mu_high", 0.05}}),
+                       scene),
+        ParameterError);
     CHECK_THROWS_AS(law->configure(make_params(testing::linked_schema(),
-                                              {{"critical_temperature", kCritical}, {"mu_high", 0.05}}),
-                                  scene),
-                    ParameterError);
-    CHECK_THROWS_AS(law->configure(make_params(testing::linked_schema(),
-                                              {{"critical_temperature", kCritical}, {"body", std::string("ball")}}),
-                                  scene),
+                                               {{"critical_temperature", kCritical}, {"body", std::string("ball")}}),
+                                   scene),
                     ParameterError);
 }

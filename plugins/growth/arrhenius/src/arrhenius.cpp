@@ -14,9 +14,10 @@ class ArrheniusGrowth final : public tribosim::GrowthModel {
 public:
     static tribosim::ParameterSchema schema() {
         return tribosim::ParameterSchema()
-            .number("rate_constant_limit", "m/s^0.5", "K_inf, the growth coefficient as T -> infinity (fit of Table 4-2)",
-                    2.4496e-8, {0.0, 1.0, true})
-            .number("activation_energy", "J/mol", "Q in K = K_inf exp(-Q/(R T)) (fit of Table 4-2)", 6068.2, {0.0, 1e7});
+            .number("rate_constant_limit", "m/s^0.5",
+                    "K_inf, the growth coefficient as T -> infinity (fit of Table 4-2)", 2.4496e-8, {0.0, 1.0, true})
+            .number("activation_energy", "J/mol", "Q in K = K_inf exp(-Q/(R T)) (fit of Table 4-2)", 6068.2,
+                    {0.0, 1e7});
     }
 
     void configure(const tribosim::Params& params, const tribosim::Scene&) override {

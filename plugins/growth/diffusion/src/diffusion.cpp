@@ -21,7 +21,8 @@ public:
                     std::nullopt, {0.0, 1e5, true})
             .number("mass_fraction", "1", "W_c, mass fraction of the diffusing species in the formed compound",
                     std::nullopt, {0.0, 1.0, true})
-            .number("compound_density", "kg/m^3", "rho, density of the formed compound", std::nullopt, {0.0, 1e5, true});
+            .number("compound_density", "kg/m^3", "rho, density of the formed compound", std::nullopt,
+                    {0.0, 1e5, true});
     }
 
     void configure(const tribosim::Params& params, const tribosim::Scene&) override {

@@ -15,7 +15,8 @@ class TabulatedGrowth final : public tribosim::GrowthModel {
 public:
     static tribosim::ParameterSchema schema() {
         return tribosim::ParameterSchema()
-            .number_list("temperatures", "K", "bath temperatures of the table, strictly increasing (Table 4-2: 50-200 C)",
+            .number_list("temperatures", "K",
+                         "bath temperatures of the table, strictly increasing (Table 4-2: 50-200 C)",
                          std::vector<double>{323.15, 373.15, 423.15, 473.15}, {0.0, 1e4, true})
             .number_list("rate_constants", "m/s^0.5", "effective growth coefficient K at each temperature (Table 4-2)",
                          std::vector<double>{2.451e-9, 3.644e-9, 4.620e-9, 4.916e-9}, {0.0, 1.0})
@@ -29,14 +30,16 @@ public:
         clamp_ = params.string("outside_table") == "clamp";
         if (temperatures_.size() < 2) throw tribosim::ParameterError("temperatures", "needs at least two entries");
         if (rate_constants_.size() != temperatures_.size())
-            throw tribosim::ParameterError("rate_constants", "needs one entry per temperature (" +
-                                                                 std::to_string(temperatures_.size()) + ")");
+            throw tribosim::ParameterError(
+                "rate_constants", "needs one entry per temperature (" + std::to_string(temperatures_.size()) + ")");
         for (std::size_t i = 0; i < rate_constants_.size(); ++i)
             if (!(rate_constants_[i] >= 0.0) || !std::isfinite(rate_constants_[i]))
-                throw tribosim::ParameterError("rate_constants", "must be non-negative (entry " + std::to_string(i) + ")");
+                throw tribosim::ParameterError("rate_constants",
+                                               "must be non-negative (entry " + std::to_string(i) + ")");
         for (std::size_t i = 1; i < temperatures_.size(); ++i)
             if (!(temperatures_[i] > temperatures_[i - 1]))
-                throw tribosim::ParameterError("temperatures", "must be strictly increasing (entry " + std::to_string(i) + ")");
+                throw tribosim::ParameterError("temperatures",
+                                               "must be strictly increasing (entry " + std::to_string(i) + ")");
     }
 
     // K(T), m/s^0.5

@@ -11,7 +11,9 @@ using namespace tribosim;
 
 namespace {
 
-Scene scene() { return testing::make_scene(4, 4, 1e-6, Boundary::non_periodic, testing::steel(), testing::steel()); }
+Scene scene() {
+    return testing::make_scene(4, 4, 1e-6, Boundary::non_periodic, testing::steel(), testing::steel());
+}
 
 std::unique_ptr<GrowthModel> growth(const std::map<std::string, ParamValue>& values = {}) {
     return testing::configured_plugin<GrowthModel>(values, scene());
@@ -68,10 +70,15 @@ TEST_CASE("growth.tabulated: outside the table an error naming temperature, or c
 }
 
 TEST_CASE("growth.tabulated: a bad table names its key") {
-    CHECK(where_of([] { growth({{"temperatures", std::vector<double>{300.0, 400.0, 350.0}},
-                                {"rate_constants", std::vector<double>{1e-9, 2e-9, 3e-9}}}); }) == "temperatures");
+    CHECK(where_of([] {
+              growth({{"temperatures", std::vector<double>{300.0, 400.0, 350.0}},
+                      {"rate_constants", std::vector<double>{1e-9, 2e-9, 3e-9}}});
+          }) == "temperatures");
     CHECK(where_of([] { growth({{"temperatures", std::vector<double>{300.0, 400.0}}}); }) == "rate_constants");
-    CHECK(where_of([] { growth({{"temperatures", std::vector<double>{300.0}},
-                                {"rate_constants", std::vector<double>{1e-9}}}); }) == "temperatures");
-    CHECK(where_of([] { growth({{"rate_constants", std::vector<double>{1e-9, -2e-9, 3e-9, 4e-9}}}); }) == "rate_constants");
+    CHECK(where_of([] {
+              growth({{"temperatures", std::vector<double>{300.0}}, {"rate_constants", std::vector<double>{1e-9}}});
+          }) == "temperatures");
+    CHECK(where_of([] {
+              growth({{"rate_constants", std::vector<double>{1e-9, -2e-9, 3e-9, 4e-9}}});
+          }) == "rate_constants");
 }

@@ -40,7 +40,10 @@ public:
 
     void configure(const tribosim::Params& params, const tribosim::Scene&) override {
         const std::string& name = params.string("curve");
-        curve_ = name == "monotone" ? NcCurve::monotone : name == "A" ? NcCurve::a : name == "B" ? NcCurve::b : NcCurve::c;
+        curve_ = name == "monotone" ? NcCurve::monotone
+                 : name == "A"      ? NcCurve::a
+                 : name == "B"      ? NcCurve::b
+                                    : NcCurve::c;
         layer_thickness_ = params.number("layer_thickness");
         bulk_hardness_ = params.number("bulk_hardness");
         tabor_factor_ = params.number("tabor_factor");
@@ -57,7 +60,8 @@ public:
             if (!(value >= minimum))
                 throw tribosim::ParameterError(
                     "layer_thickness", "curve " + name + " falls to " + std::to_string(value / 1e9) + " GPa at depth " +
-                                           std::to_string(depth * 1e9) + " nm, below minimum_hardness; use a thinner layer");
+                                           std::to_string(depth * 1e9) +
+                                           " nm, below minimum_hardness; use a thinner layer");
         }
     }
 

@@ -2,7 +2,6 @@
 
 #include "tribosim/testing.hpp"
 
-
 using namespace tribosim;
 
 namespace {
@@ -20,10 +19,9 @@ TEST_CASE("NC curves reproduce the printed fits (GPa, nm)") {
         double z_nm, h_gpa;
     };
     // Values of the formulas as printed (thesis Fig. 4-4), evaluated independently.
-    const Row rows[] = {{"monotone", 1, 6.989}, {"monotone", 100, 6.274}, {"monotone", 400, 6.001},
-                        {"B", 1, 2.210},        {"B", 100, 6.567},        {"B", 400, 7.204},
-                        {"B", 1000, 6.620},     {"C", 1, 1.200},          {"C", 100, 5.605},
-                        {"C", 500, 6.415},      {"A", 100, 20.121},       {"A", 400, 11.782},
+    const Row rows[] = {{"monotone", 1, 6.989}, {"monotone", 100, 6.274}, {"monotone", 400, 6.001}, {"B", 1, 2.210},
+                        {"B", 100, 6.567},      {"B", 400, 7.204},        {"B", 1000, 6.620},       {"C", 1, 1.200},
+                        {"C", 100, 5.605},      {"C", 500, 6.415},        {"A", 100, 20.121},       {"A", 400, 11.782},
                         {"A", 500, 9.055}};
     for (const auto& row : rows) {
         const double layer = std::string(row.curve) == "A" ? 0.592e-6 : 1.5e-6;
@@ -52,8 +50,9 @@ TEST_CASE("NC layer: clamp near the surface, bulk below the layer") {
 TEST_CASE("NC curve A is rejected beyond its positive range") {
     const Scene scene = testing::make_scene(4, 4, 1e-6, Boundary::non_periodic, testing::steel(), testing::steel());
     auto profile = testing::linked_plugin<HardnessProfile>();
-    CHECK_THROWS_AS(profile->configure(testing::make_params(testing::linked_schema(), {{"curve", std::string("A")}}), scene),
-                    ParameterError);
+    CHECK_THROWS_AS(
+        profile->configure(testing::make_params(testing::linked_schema(), {{"curve", std::string("A")}}), scene),
+        ParameterError);
     CHECK_NOTHROW(make({{"curve", std::string("A")}, {"layer_thickness", 0.84e-6}}));
     CHECK_THROWS_AS(make({{"curve", std::string("A")}, {"layer_thickness", 0.85e-6}}), ParameterError);
 }

@@ -72,4 +72,5 @@ private:
 }  // namespace
 }  // namespace tribosim::hardness_profiles
 
-TRIBOSIM_PLUGIN(tribosim::hardness_profiles::TabulatedHardness, "tabulated", "1.0.0", "hardness vs depth from a two-column file, linear interpolation")
+TRIBOSIM_PLUGIN(tribosim::hardness_profiles::TabulatedHardness, "tabulated", "1.0.0",
+                "hardness vs depth from a two-column file, linear interpolation")

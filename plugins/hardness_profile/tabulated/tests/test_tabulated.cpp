@@ -6,7 +6,6 @@
 
 #include "tribosim/testing.hpp"
 
-
 using namespace tribosim;
 
 namespace {

@@ -43,8 +43,9 @@ class ZddpLayer final : public tribosim::LayerMaterial {
 public:
     static tribosim::ParameterSchema schema() {
         return tribosim::ParameterSchema()
-            .number("youngs_modulus", "Pa", "E0, modulus below the anvil threshold (Ch. 4.1: 80 GPa; mild test 35-45 GPa)",
-                    80e9, {0.0, 1e12, true})
+            .number("youngs_modulus", "Pa",
+                    "E0, modulus below the anvil threshold (Ch. 4.1: 80 GPa; mild test 35-45 GPa)", 80e9,
+                    {0.0, 1e12, true})
             .number("poisson_ratio", "1", "Poisson ratio of the layer (Table 3-2, Paper H)", 0.3, {-1.0, 0.5, true})
             .number("anvil_slope", "1", "s in E = E0 + s (p - p_th) above the threshold (Fig. 4-7: 35; 0: off)", 35.0,
                     {0.0, 1e3})
@@ -55,10 +56,13 @@ public:
             .string("yield_form", "pressure dependence of the yield stress", "constant",
                     {"constant", "hydrostatic", "threshold", "threshold_jump"})
             .number("yield_pressure_coefficient", "1",
-                    "alpha: slope of the yield stress against p_h (hydrostatic) or p (threshold forms)", 0.1, {0.0, 10.0})
+                    "alpha: slope of the yield stress against p_h (hydrostatic) or p (threshold forms)", 0.1,
+                    {0.0, 10.0})
             .number("yield_threshold", "Pa", "p_th of the threshold yield forms (Papers G/H: 2 GPa)", 2e9, {0.0, 1e12})
-            .string("softening", "temperature softening of E and sigma_y: none, table or arctan (values not in the "
-                                 "thesis text: give their source)", "none", {"none", "table", "arctan"})
+            .string("softening",
+                    "temperature softening of E and sigma_y: none, table or arctan (values not in the "
+                    "thesis text: give their source)",
+                    "none", {"none", "table", "arctan"})
             .number_list("softening_temperatures", "K", "table: temperatures, strictly increasing",
                          std::vector<double>{}, {0.0, 1e4, true})
             .number_list("softening_youngs_factors", "1", "table: C_E at each temperature", std::vector<double>{},
@@ -82,7 +86,9 @@ public:
     void configure(const tribosim::Params& params, const tribosim::Scene&) override {
         e0_ = params.number("youngs_modulus");
         nu_ = params.number("poisson_ratio");
-        if (!(nu_ < 0.5)) throw tribosim::ParameterError("poisson_ratio", "must be below 0.5 (an incompressible layer has no Lame lambda)");
+        if (!(nu_ < 0.5))
+            throw tribosim::ParameterError("poisson_ratio",
+                                           "must be below 0.5 (an incompressible layer has no Lame lambda)");
         slope_ = params.number("anvil_slope");
         threshold_ = params.number("anvil_threshold");
         e_max_ = params.number("max_youngs_modulus");
@@ -92,7 +98,9 @@ public:
         alpha_ = params.number("yield_pressure_coefficient");
         yield_threshold_ = params.number("yield_threshold");
         const std::string& softening = params.string("softening");
-        softening_ = softening == "table" ? Softening::table : softening == "arctan" ? Softening::arctan : Softening::none;
+        softening_ = softening == "table"    ? Softening::table
+                     : softening == "arctan" ? Softening::arctan
+                                             : Softening::none;
         if (softening_ == Softening::table) configure_table(params);
         if (softening_ == Softening::arctan) configure_arctan(params);
     }
@@ -131,15 +139,16 @@ private:
         yield_factors_ = params.number_list("softening_yield_factors");
         clamp_ = params.string("softening_outside_table") == "clamp";
         if (temperatures_.size() < 2)
-            throw tribosim::ParameterError("softening_temperatures", "softening: table needs at least two temperatures");
+            throw tribosim::ParameterError("softening_temperatures",
+                                           "softening: table needs at least two temperatures");
         for (std::size_t i = 1; i < temperatures_.size(); ++i)
             if (!(temperatures_[i] > temperatures_[i - 1]))
                 throw tribosim::ParameterError("softening_temperatures",
                                                "must be strictly increasing (entry " + std::to_string(i) + ")");
         const auto check = [&](const std::vector<double>& factors, const char* key) {
             if (factors.size() != temperatures_.size())
-                throw tribosim::ParameterError(key, "needs one entry per softening temperature (" +
-                                                        std::to_string(temperatures_.size()) + ")");
+                throw tribosim::ParameterError(
+                    key, "needs one entry per softening temperature (" + std::to_string(temperatures_.size()) + ")");
             for (double f : factors)
                 if (!(f >= 0.0)) throw tribosim::ParameterError(key, "factors must be non-negative");
         };
@@ -150,8 +159,9 @@ private:
     void configure_arctan(const tribosim::Params& params) {
         const double reference = params.number("softening_reference_temperature");
         const auto read = [&](const std::string& prefix) {
-            ArctanSoftening c{params.number(prefix + "_softening_transition"), params.number(prefix + "_softening_width"),
-                              params.number(prefix + "_softening_residual"), reference};
+            ArctanSoftening c{params.number(prefix + "_softening_transition"),
+                              params.number(prefix + "_softening_width"), params.number(prefix + "_softening_residual"),
+                              reference};
             if (!(c.transition > 0.0))
                 throw tribosim::ParameterError(prefix + "_softening_transition", "required with softening: arctan");
             if (!(c.width > 0.0))
@@ -197,5 +207,6 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(ZddpLayer, "zddp", "1.0.0",
-                "ZDDP reaction layer: anvil effect E(p), pressure-dependent yield stress, optional temperature softening")
+TRIBOSIM_PLUGIN(
+    ZddpLayer, "zddp", "1.0.0",
+    "ZDDP reaction layer: anvil effect E(p), pressure-dependent yield stress, optional temperature softening")

@@ -55,8 +55,8 @@ TEST_CASE("layer_material.zddp: the yield-stress forms of the thesis") {
     CHECK(layer()->properties(3e9, room).yield_stress == 0.7e9);
     CHECK(layer()->properties(3e9, room).hydrostatic_yield_slope == 0.0);
     // Ch. 4.3 / Paper E: sigma_y0 + alpha p_h, evaluated by the consumer at the layer's p_h
-    const auto hydro = layer({{"yield_form", std::string("hydrostatic")}, {"yield_stress", 0.5e9},
-                              {"yield_pressure_coefficient", 0.3}});
+    const auto hydro = layer(
+        {{"yield_form", std::string("hydrostatic")}, {"yield_stress", 0.5e9}, {"yield_pressure_coefficient", 0.3}});
     CHECK(hydro->properties(1e9, room).yield_stress == 0.5e9);
     CHECK(hydro->properties(1e9, room).hydrostatic_yield_slope == 0.3);
     // continuous threshold form: sigma_y0 + alpha (p - p_th)+
@@ -109,9 +109,12 @@ TEST_CASE("layer_material.zddp: arctan softening is 1 at the reference temperatu
     // E: C_E = 0.5 + 0.5 (pi/2) / (pi/2 + atan(8.8)) at its transition
     const double ce = 0.5 + 0.5 * (0.5 * std::numbers::pi) / (0.5 * std::numbers::pi + std::atan(176.0 / 20.0));
     CHECK(l->properties(1e9, 473.15).youngs_modulus == Approx(ce * 80e9).epsilon(1e-13));
-    CHECK(where_of([] { layer({{"softening", std::string("arctan")}, {"youngs_softening_transition", 473.15},
-                               {"youngs_softening_width", 20.0}, {"yield_softening_transition", 353.15}}); }) ==
-          "yield_softening_width");
+    CHECK(where_of([] {
+              layer({{"softening", std::string("arctan")},
+                     {"youngs_softening_transition", 473.15},
+                     {"youngs_softening_width", 20.0},
+                     {"yield_softening_transition", 353.15}});
+          }) == "yield_softening_width");
     CHECK(where_of([&] { l->properties(1e9, -1.0); }) == "temperature");
 }
 

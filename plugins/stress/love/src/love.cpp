@@ -26,13 +26,16 @@ public:
             .string("body", "body in which the stresses are computed (empty: the second body)", std::string{})
             .number_list("depths", "m", "depths of the layers, ascending (empty: use max_depth and layers)",
                          std::vector<double>{}, Range{0.0})
-            .number("max_depth", "m", "depth of the deepest layer when `depths` is empty (layers at "
-                    "max_depth k / layers, k = 1 .. layers)", 0.0, Range{0.0})
-            .integer("layers", "number of uniform layers below the surface when `depths` is empty", 20,
-                     Range{1, 2000})
+            .number("max_depth", "m",
+                    "depth of the deepest layer when `depths` is empty (layers at "
+                    "max_depth k / layers, k = 1 .. layers)",
+                    0.0, Range{0.0})
+            .integer("layers", "number of uniform layers below the surface when `depths` is empty", 20, Range{1, 2000})
             .boolean("surface_layer", "add a layer at z = 0 (the surface) when `depths` is empty", true)
-            .number("yield_stress", "Pa", "von Mises yield stress for `above_yield` and `volume_above_yield` "
-                    "(0: the body material's yield_stress; none given: not computed)", 0.0, Range{0.0});
+            .number("yield_stress", "Pa",
+                    "von Mises yield stress for `above_yield` and `volume_above_yield` "
+                    "(0: the body material's yield_stress; none given: not computed)",
+                    0.0, Range{0.0});
     }
 
     void configure(const Params& params, const Scene& scene) override {
@@ -56,23 +59,21 @@ public:
         depths_ = params.number_list("depths");
         if (depths_.empty()) {
             const double max_depth = params.number("max_depth");
-            if (max_depth <= 0.0)
-                throw ParameterError("max_depth", "give either `depths` or a positive `max_depth`");
+            if (max_depth <= 0.0) throw ParameterError("max_depth", "give either `depths` or a positive `max_depth`");
             const long long layers = params.integer("layers");
             if (params.boolean("surface_layer")) depths_.push_back(0.0);
             for (long long k = 1; k <= layers; ++k) depths_.push_back(max_depth * static_cast<double>(k) / layers);
         } else {
             for (std::size_t k = 1; k < depths_.size(); ++k)
-                if (!(depths_[k] > depths_[k - 1]))
-                    throw ParameterError("depths", "depths must be strictly ascending");
+                if (!(depths_[k] > depths_[k - 1])) throw ParameterError("depths", "depths must be strictly ascending");
         }
         // Layer k stands for the slab between the midpoints to its neighbours (the surface layer
         // from z = 0; the deepest one extends half a spacing below itself).
         thickness_.assign(depths_.size(), 0.0);
         for (std::size_t k = 0; k < depths_.size(); ++k) {
-            const double top = k == 0 ? (depths_.size() > 1 ? std::max(0.0, depths_[0] - 0.5 * (depths_[1] - depths_[0]))
-                                                            : 0.0)
-                                      : 0.5 * (depths_[k - 1] + depths_[k]);
+            const double top =
+                k == 0 ? (depths_.size() > 1 ? std::max(0.0, depths_[0] - 0.5 * (depths_[1] - depths_[0])) : 0.0)
+                       : 0.5 * (depths_[k - 1] + depths_[k]);
             const double bottom = k + 1 < depths_.size() ? 0.5 * (depths_[k] + depths_[k + 1])
                                   : depths_.size() > 1   ? depths_[k] + 0.5 * (depths_[k] - depths_[k - 1])
                                                          : 2.0 * depths_[k];
@@ -126,17 +127,19 @@ public:
         VolumeField* hydrostatic = prepare("hydrostatic_stress");
         VolumeField* above_yield = yield_stress_ > 0.0 ? prepare("above_yield") : nullptr;
 
-        struct Maximum { double value = -1.0; int i = 0, j = 0, k = 0; };
+        struct Maximum {
+            double value = -1.0;
+            int i = 0, j = 0, k = 0;
+        };
         Maximum max_von_mises, max_shear;
         double volume_above_yield = 0.0;
         const double cell_area = grid_.cell_area();
         for (int k = 0; k < nz; ++k)
             for (int i = 0; i < grid_.nx; ++i)
                 for (int j = 0; j < grid_.ny; ++j) {
-                    const numerics::StressTensor s{
-                        components_[0].layers[k](i, j), components_[1].layers[k](i, j),
-                        components_[2].layers[k](i, j), components_[3].layers[k](i, j),
-                        components_[4].layers[k](i, j), components_[5].layers[k](i, j)};
+                    const numerics::StressTensor s{components_[0].layers[k](i, j), components_[1].layers[k](i, j),
+                                                   components_[2].layers[k](i, j), components_[3].layers[k](i, j),
+                                                   components_[4].layers[k](i, j), components_[5].layers[k](i, j)};
                     const double vm = numerics::von_mises_stress(s);
                     const double tau = numerics::principal_shear_stress(s);
                     if (vm > max_von_mises.value) max_von_mises = {vm, i, j, k};

@@ -62,7 +62,8 @@ TEST_CASE("stress.love: Hertz point contact maximum shear and von Mises", "[stre
     CHECK(context.volume("principal_shear").max() == Approx(context.scalar("max_shear")));
     const int k = 10, i = 20, j = 33;
     const double mean = (context.volume("stress.xx").layers[k](i, j) + context.volume("stress.yy").layers[k](i, j) +
-                         szz.layers[k](i, j)) / 3.0;
+                         szz.layers[k](i, j)) /
+                        3.0;
     CHECK(context.volume("hydrostatic_stress").layers[k](i, j) == Approx(mean));
 }
 
@@ -140,13 +141,13 @@ TEST_CASE("stress.love: parameter errors", "[stress.love]") {
     Scene scene = hertz_scene(16);
     auto node = testing::linked_plugin<StressModel>();
     CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(), {}), scene), ParameterError);
+    CHECK_THROWS_AS(
+        node->configure(testing::make_params(testing::linked_schema(), {{"depths", std::vector<double>{2e-6, 1e-6}}}),
+                        scene),
+        ParameterError);
     CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(),
-                                                        {{"depths", std::vector<double>{2e-6, 1e-6}}}),
-                                   scene),
-                    ParameterError);
-    CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(),
-                                                        {{"max_depth", 1e-4}, {"body", std::string("ball")}}),
-                                   scene),
+                                                         {{"max_depth", 1e-4}, {"body", std::string("ball")}}),
+                                    scene),
                     ParameterError);
     Scene periodic = testing::make_scene(16, 16, 1e-6, Boundary::periodic, testing::steel(), testing::steel());
     CHECK_THROWS_AS(node->configure(testing::make_params(testing::linked_schema(), {{"max_depth", 1e-5}}), periodic),

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <string>
 
-#include "tribosim/sdk.hpp"
 #include "tribosim/numerics/surface_contribution.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace {
 
@@ -25,9 +25,10 @@ public:
         profile.exact = params.string("profile") == "exact";
         profile.placement = placement(params);
         if (profile.exact && tribosim::numerics::max_distance_from_apex(scene.grid, profile) > profile.radius_x)
-            throw tribosim::ParameterError("radius", "the grid reaches beyond the cylinder (distance from the axis " +
-                                                         std::to_string(tribosim::numerics::max_distance_from_apex(
-                                                             scene.grid, profile)) + " m > R)");
+            throw tribosim::ParameterError(
+                "radius", "the grid reaches beyond the cylinder (distance from the axis " +
+                              std::to_string(tribosim::numerics::max_distance_from_apex(scene.grid, profile)) +
+                              " m > R)");
         contribution_ = scene.grid.zeros();
         tribosim::numerics::add_quadric_profile(scene.grid, profile, contribution_);
     }

@@ -1,8 +1,8 @@
 // surface.ellipsoid: elliptic paraboloid h = -(x^2/(2 Rx) + y^2/(2 Ry)) (barrel, crowned roller).
 #include <cmath>
 
-#include "tribosim/sdk.hpp"
 #include "tribosim/numerics/surface_contribution.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace {
 

@@ -3,8 +3,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "tribosim/testing.hpp"
 #include "tribosim/numerics/surface_geometry.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
@@ -12,9 +12,9 @@ using namespace tribosim::testing;
 TEST_CASE("surface.ellipsoid: barrel profile against the formula, additive on a body") {
     const Scene scene = make_scene(24, 20, 4e-6, Boundary::non_periodic, steel(), steel());
     const double rx = 2e-3, ry = 50e-3, xc = 8e-6, yc = 4e-6;
-    auto node = configured_plugin<SurfaceModel>({{"body", std::string("lower")}, {"radius_x", rx}, {"radius_y", ry},
-                                                 {"centre", std::vector<double>{xc, yc}}},
-                                                scene);
+    auto node = configured_plugin<SurfaceModel>(
+        {{"body", std::string("lower")}, {"radius_x", rx}, {"radius_y", ry}, {"centre", std::vector<double>{xc, yc}}},
+        scene);
     TestContext context(scene);
     node->run(context);
     node->run(context);  // a second adder on the same body doubles the profile
@@ -29,8 +29,10 @@ TEST_CASE("surface.ellipsoid: barrel profile against the formula, additive on a 
 
 TEST_CASE("surface.ellipsoid: initial separation of two bodies is zero at the apex, >= 0") {
     const Scene scene = make_scene(21, 21, 4e-6, Boundary::non_periodic, steel(), steel());
-    auto upper = configured_plugin<SurfaceModel>({{"body", std::string("upper")}, {"radius_x", 1e-3}, {"radius_y", 2e-3}}, scene);
-    auto lower = configured_plugin<SurfaceModel>({{"body", std::string("lower")}, {"radius_x", 3e-3}, {"radius_y", 2e-3}}, scene);
+    auto upper = configured_plugin<SurfaceModel>(
+        {{"body", std::string("upper")}, {"radius_x", 1e-3}, {"radius_y", 2e-3}}, scene);
+    auto lower = configured_plugin<SurfaceModel>(
+        {{"body", std::string("lower")}, {"radius_x", 3e-3}, {"radius_y", 2e-3}}, scene);
     TestContext context(scene);
     upper->run(context);
     lower->run(context);

@@ -1,6 +1,6 @@
 // surface.flat: a plane h = offset + slope_x (x - xc) + slope_y (y - yc), added to height.<body>.
-#include "tribosim/sdk.hpp"
 #include "tribosim/numerics/surface_contribution.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace {
 

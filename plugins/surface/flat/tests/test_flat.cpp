@@ -9,10 +9,12 @@ using namespace tribosim::testing;
 
 TEST_CASE("surface.flat: tilted plane against its formula, additive") {
     const Scene scene = make_scene(16, 12, 1e-6, Boundary::non_periodic, steel(), steel());
-    auto node = configured_plugin<SurfaceModel>(
-        {{"body", std::string("lower")}, {"offset", 2e-6}, {"slope_x", 1e-3}, {"slope_y", -2e-3},
-         {"centre", std::vector<double>{1e-6, -3e-6}}},
-        scene);
+    auto node = configured_plugin<SurfaceModel>({{"body", std::string("lower")},
+                                                 {"offset", 2e-6},
+                                                 {"slope_x", 1e-3},
+                                                 {"slope_y", -2e-3},
+                                                 {"centre", std::vector<double>{1e-6, -3e-6}}},
+                                                scene);
     REQUIRE(linked_plugin_info().name == std::string("surface.flat"));
     REQUIRE(node->phase() == Phase::setup);
     REQUIRE(node->io().adds == std::vector<std::string>{"height.lower"});

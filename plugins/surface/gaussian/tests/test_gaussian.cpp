@@ -2,8 +2,8 @@
 // height distribution, correlation lengths, slopes and spectrum match the request within the
 // sampling error of a finite surface; the same seed gives the same bits, whatever the thread
 // count. Also checks the shared statistics numerics on fields with known statistics.
-#include <catch2/catch.hpp>
 #include <fftw3.h>
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -11,9 +11,9 @@
 #include <random>
 #include <thread>
 
-#include "tribosim/testing.hpp"
 #include "tribosim/numerics/random_surface.hpp"
 #include "tribosim/numerics/surface_statistics.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
@@ -55,11 +55,13 @@ TEST_CASE("surface.gaussian: Rq exact after normalisation, Ra converts with sqrt
     REQUIRE(std::sqrt((by_rq - by_rq.mean()).square().mean()) == Approx(0.3e-6).epsilon(1e-12));
     REQUIRE(std::abs(by_rq.mean()) < 1e-12 * 0.3e-6);
     TestContext context(scene);
-    const Field by_ra = generate(scene, {{"ra", 0.27e-6}, {"correlation_length", kCorrelation}, {"seed", 3LL}}, &context);
+    const Field by_ra =
+        generate(scene, {{"ra", 0.27e-6}, {"correlation_length", kCorrelation}, {"seed", 3LL}}, &context);
     REQUIRE(context.scalar("rq") == Approx(0.27e-6 / std::sqrt(2 / std::numbers::pi)).epsilon(1e-12));
     // same seed and spectrum: the two differ only by the scale factor
     REQUIRE((by_ra / context.scalar("rq") - by_rq / 0.3e-6).abs().maxCoeff() < 1e-9);
-    REQUIRE_THROWS_AS(generate(scene, {{"ra", 0.27e-6}, {"rq", 0.3e-6}, {"correlation_length", kCorrelation}}), ParameterError);
+    REQUIRE_THROWS_AS(generate(scene, {{"ra", 0.27e-6}, {"rq", 0.3e-6}, {"correlation_length", kCorrelation}}),
+                      ParameterError);
     REQUIRE_THROWS_AS(generate(scene, {{"ra", 0.27e-6}}), ParameterError);
     REQUIRE_THROWS_AS(generate(scene, {{"ra", 0.27e-6}, {"correlation_length", 1e-6}}), ParameterError);
 }
@@ -102,7 +104,8 @@ TEST_CASE("surface.gaussian: isotropic Gaussian ACF, statistics within sampling 
     // Ra / Rq = sqrt(2/pi) for a Gaussian height distribution
     const Sample ratio = sample(ra_ratio);
     INFO("Ra/Rq " << ratio.mean << " +- " << ratio.sd);
-    REQUIRE(ratio.mean == Approx(std::sqrt(2 / std::numbers::pi)).epsilon(3 * ratio.sd / std::sqrt(seeds) / 0.8 + 1e-4));
+    REQUIRE(ratio.mean ==
+            Approx(std::sqrt(2 / std::numbers::pi)).epsilon(3 * ratio.sd / std::sqrt(seeds) / 0.8 + 1e-4));
     // correlation length (1/e decay) within 5 % on average, each realisation within 15 %
     const Sample bx = sample(beta_x), by = sample(beta_y);
     INFO("beta_x " << bx.mean << " +- " << bx.sd << ", beta_y " << by.mean << " +- " << by.sd);
@@ -116,7 +119,8 @@ TEST_CASE("surface.gaussian: isotropic Gaussian ACF, statistics within sampling 
     //   var = (R(0) - R(2 dx)) / (2 dx^2) = Rq^2 (1 - exp(-4 dx^2 / beta^2)) / (2 dx^2)
     //   (continuum limit sqrt(2) Rq / beta)
     const double expected_slope =
-        rq * std::sqrt((1 - std::exp(-4 * kSpacing * kSpacing / (kCorrelation * kCorrelation))) / (2 * kSpacing * kSpacing));
+        rq *
+        std::sqrt((1 - std::exp(-4 * kSpacing * kSpacing / (kCorrelation * kCorrelation))) / (2 * kSpacing * kSpacing));
     const Sample sx = sample(slope_x), sy = sample(slope_y);
     INFO("slope_x " << sx.mean << " +- " << sx.sd << ", expected " << expected_slope);
     REQUIRE(sx.mean == Approx(expected_slope).epsilon(0.03));
@@ -129,8 +133,11 @@ TEST_CASE("surface.gaussian: anisotropic surface with lay (ground / turned)") {
     std::vector<double> ratio, slope_ratio;
     for (int seed = 1; seed <= 6; ++seed) {
         TestContext context(scene);
-        generate(scene, {{"rq", 0.2e-6}, {"correlation_length_x", beta_x}, {"correlation_length_y", beta_y},
-                         {"seed", static_cast<long long>(seed)}},
+        generate(scene,
+                 {{"rq", 0.2e-6},
+                  {"correlation_length_x", beta_x},
+                  {"correlation_length_y", beta_y},
+                  {"seed", static_cast<long long>(seed)}},
                  &context);
         ratio.push_back(context.scalar("correlation_length_y") / context.scalar("correlation_length_x"));
         slope_ratio.push_back(context.scalar("rms_slope_x") / context.scalar("rms_slope_y"));
@@ -148,8 +155,11 @@ TEST_CASE("surface.gaussian: exponential ACF correlation length") {
     std::vector<double> beta;
     for (int seed = 1; seed <= 6; ++seed) {
         TestContext context(scene);
-        generate(scene, {{"rq", 0.2e-6}, {"spectrum", std::string("exponential")}, {"correlation_length", 12e-6},
-                         {"seed", static_cast<long long>(seed)}},
+        generate(scene,
+                 {{"rq", 0.2e-6},
+                  {"spectrum", std::string("exponential")},
+                  {"correlation_length", 12e-6},
+                  {"seed", static_cast<long long>(seed)}},
                  &context);
         beta.push_back(context.scalar("correlation_length_x"));
         beta.push_back(context.scalar("correlation_length_y"));
@@ -169,8 +179,11 @@ TEST_CASE("surface.gaussian: self-affine spectrum slope matches the Hurst expone
     std::vector<double> sum_density;
     numerics::PowerSpectrum first;
     for (int seed = 1; seed <= 4; ++seed) {
-        const Field h = generate(scene, {{"rq", 0.1e-6}, {"spectrum", std::string("self_affine")}, {"hurst", hurst},
-                                         {"rolloff_wavelength", rolloff}, {"seed", static_cast<long long>(seed)}});
+        const Field h = generate(scene, {{"rq", 0.1e-6},
+                                         {"spectrum", std::string("self_affine")},
+                                         {"hurst", hurst},
+                                         {"rolloff_wavelength", rolloff},
+                                         {"seed", static_cast<long long>(seed)}});
         const auto psd = numerics::radial_power_spectrum(h, dx, dx);
         if (sum_density.empty()) {
             first = psd;
@@ -191,7 +204,8 @@ TEST_CASE("surface.gaussian: self-affine spectrum slope matches the Hurst expone
     mq /= log_q.size();
     mc /= log_q.size();
     double sqc = 0, sqq = 0;
-    for (std::size_t k = 0; k < log_q.size(); ++k) sqc += (log_q[k] - mq) * (log_c[k] - mc), sqq += std::pow(log_q[k] - mq, 2);
+    for (std::size_t k = 0; k < log_q.size(); ++k)
+        sqc += (log_q[k] - mq) * (log_c[k] - mc), sqq += std::pow(log_q[k] - mq, 2);
     const double slope = sqc / sqq;
     INFO("PSD slope " << slope << ", expected " << -2 * (1 + hurst));
     REQUIRE(slope == Approx(-2 * (1 + hurst)).margin(0.1));
@@ -203,7 +217,8 @@ TEST_CASE("surface.gaussian: self-affine spectrum slope matches the Hurst expone
 
 TEST_CASE("surface.gaussian: reproducible bits for a seed, independent of FFTW threads") {
     const Scene scene = make_scene(96, 80, kSpacing, Boundary::periodic, steel(), steel());
-    const std::map<std::string, ParamValue> request{{"ra", 0.27e-6}, {"correlation_length", kCorrelation}, {"seed", 11LL}};
+    const std::map<std::string, ParamValue> request{
+        {"ra", 0.27e-6}, {"correlation_length", kCorrelation}, {"seed", 11LL}};
     const Field first = generate(scene, request);
     const Field second = generate(scene, request);
     REQUIRE(std::memcmp(first.data(), second.data(), sizeof(double) * first.size()) == 0);
@@ -217,7 +232,8 @@ TEST_CASE("surface.gaussian: reproducible bits for a seed, independent of FFTW t
     b.join();
     REQUIRE(fftw_planner_nthreads() == 4);  // restored
     fftw_plan_with_nthreads(1);
-    for (const auto& field : in_threads) REQUIRE(std::memcmp(first.data(), field.data(), sizeof(double) * first.size()) == 0);
+    for (const auto& field : in_threads)
+        REQUIRE(std::memcmp(first.data(), field.data(), sizeof(double) * first.size()) == 0);
     auto other = request;
     other["seed"] = 12LL;
     REQUIRE((generate(scene, other) - first).abs().maxCoeff() > 0.1e-6);

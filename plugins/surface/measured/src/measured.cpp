@@ -6,9 +6,9 @@
 
 #include "tribosim/numerics/field_file.hpp"
 #include "tribosim/numerics/npy.hpp"
+#include "tribosim/numerics/surface_contribution.hpp"
 #include "tribosim/numerics/surface_processing.hpp"
 #include "tribosim/sdk.hpp"
-#include "tribosim/numerics/surface_contribution.hpp"
 
 namespace {
 
@@ -17,7 +17,9 @@ using tribosim::InputError;
 using tribosim::ParameterError;
 namespace numerics = tribosim::numerics;
 
-std::string cells(Eigen::Index nx, Eigen::Index ny) { return std::to_string(nx) + " x " + std::to_string(ny); }
+std::string cells(Eigen::Index nx, Eigen::Index ny) {
+    return std::to_string(nx) + " x " + std::to_string(ny);
+}
 
 std::string format_of(const std::string& path, const std::string& requested) {
     if (requested != "auto") return requested;
@@ -28,7 +30,9 @@ std::string format_of(const std::string& path, const std::string& requested) {
     return "matrix";
 }
 
-bool same_length(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), std::abs(b)); }
+bool same_length(double a, double b) {
+    return std::abs(a - b) <= 1e-6 * std::max(std::abs(a), std::abs(b));
+}
 
 class MeasuredSurface : public tribosim::SurfaceContribution {
 public:
@@ -42,14 +46,17 @@ public:
             .integer("skip_lines", "header lines to skip in a text file", 0, {0.0, 1e6})
             .number("height_unit", "m", "metres per height unit of the file (um: 1e-6)", 1.0, positive)
             .number("lateral_unit", "m", "metres per coordinate unit of x-y-z columns (um: 1e-6)", 1.0, positive)
-            .number_list("pixel_size", "m", "measurement pixel [dx, dy] or [d] (matrix, npy; xyz: from the coordinates)",
+            .number_list("pixel_size", "m",
+                         "measurement pixel [dx, dy] or [d] (matrix, npy; xyz: from the coordinates)",
                          std::vector<double>{}, {0.0, INFINITY, true})
-            .string("rows_along", "matrix/npy: rows run along x (row index = i) or along y (transposed)", "x", {"x", "y"})
-            .number_list("crop_indices", "1", "[i_begin, i_end, j_begin, j_end) in measurement pixels", std::vector<double>{},
-                         {0.0, INFINITY})
+            .string("rows_along", "matrix/npy: rows run along x (row index = i) or along y (transposed)", "x",
+                    {"x", "y"})
+            .number_list("crop_indices", "1", "[i_begin, i_end, j_begin, j_end) in measurement pixels",
+                         std::vector<double>{}, {0.0, INFINITY})
             .number_list("crop_size", "m", "centred window [Lx, Ly] of the measurement", std::vector<double>{},
                          {0.0, INFINITY, true})
-            .string("levelling", "least-squares plane removal, mean removal, or none", "plane", {"plane", "mean", "none"})
+            .string("levelling", "least-squares plane removal, mean removal, or none", "plane",
+                    {"plane", "mean", "none"})
             .boolean("resample", "moving-average resampling to the grid spacing when the pixel differs", true)
             .boolean("tiling", "repeat the surface periodically if it is smaller than the grid", false)
             .number_list("offset", "m", "position [x, y] of the grid centre on the surface, from its centre",
@@ -93,8 +100,10 @@ public:
 
         // 3. level the region used
         const std::string levelling = params.string("levelling");
-        if (levelling == "plane") numerics::remove_plane(height, pixel_x, pixel_y);
-        else if (levelling == "mean") numerics::remove_mean(height);
+        if (levelling == "plane")
+            numerics::remove_plane(height, pixel_x, pixel_y);
+        else if (levelling == "mean")
+            numerics::remove_mean(height);
 
         // 4. moving-average resampling to the grid spacing (Papers C, D: 1 um -> 2 um)
         if (!same_length(pixel_x, grid.dx) || !same_length(pixel_y, grid.dy)) {
@@ -102,9 +111,10 @@ public:
                 throw ParameterError("resample", "pixel " + std::to_string(pixel_x) + " x " + std::to_string(pixel_y) +
                                                      " m differs from the grid spacing and resampling is off");
             if (pixel_x > grid.dx * (1 + 1e-6) || pixel_y > grid.dy * (1 + 1e-6))
-                throw ParameterError("pixel_size", "the measurement pixel (" + std::to_string(pixel_x) + " x " +
-                                                       std::to_string(pixel_y) +
-                                                       " m) is coarser than the grid spacing; interpolation is not provided");
+                throw ParameterError("pixel_size",
+                                     "the measurement pixel (" + std::to_string(pixel_x) + " x " +
+                                         std::to_string(pixel_y) +
+                                         " m) is coarser than the grid spacing; interpolation is not provided");
             height = numerics::moving_average_resample(height, pixel_x, pixel_y, grid.dx, grid.dy);
         }
 
@@ -131,13 +141,15 @@ private:
     static Field crop(const Field& height, const tribosim::Params& params, double pixel_x, double pixel_y) {
         const auto& indices = params.number_list("crop_indices");
         const auto& size = params.number_list("crop_size");
-        if (!indices.empty() && !size.empty()) throw ParameterError("crop_size", "give crop_indices or crop_size, not both");
+        if (!indices.empty() && !size.empty())
+            throw ParameterError("crop_size", "give crop_indices or crop_size, not both");
         const auto nx = static_cast<long>(height.rows()), ny = static_cast<long>(height.cols());
         if (!indices.empty()) {
             if (indices.size() != 4) throw ParameterError("crop_indices", "needs [i_begin, i_end, j_begin, j_end]");
             long bounds[4];
             for (int k = 0; k < 4; ++k) {
-                if (indices[k] != std::floor(indices[k])) throw ParameterError("crop_indices", "entries must be integers");
+                if (indices[k] != std::floor(indices[k]))
+                    throw ParameterError("crop_indices", "entries must be integers");
                 bounds[k] = static_cast<long>(indices[k]);
             }
             if (bounds[0] >= bounds[1] || bounds[1] > nx || bounds[2] >= bounds[3] || bounds[3] > ny)

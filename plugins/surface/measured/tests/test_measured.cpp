@@ -12,10 +12,10 @@
 #include <fstream>
 #include <numbers>
 
-#include "tribosim/testing.hpp"
 #include "tribosim/numerics/npy.hpp"
 #include "tribosim/numerics/random_surface.hpp"
 #include "tribosim/numerics/surface_processing.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
@@ -80,12 +80,13 @@ InputError import_error(const Scene& scene, std::map<std::string, ParamValue> va
 }
 
 bool identical(const Field& a, const Field& b) {
-    return a.rows() == b.rows() && a.cols() == b.cols() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
 // An .npy file written byte by byte (version `major`, any dtype/order) for reader tests.
-std::string write_raw_npy(const std::string& name, int major, const std::string& descr, bool fortran, int rows, int cols,
-                          const std::vector<char>& payload) {
+std::string write_raw_npy(const std::string& name, int major, const std::string& descr, bool fortran, int rows,
+                          int cols, const std::vector<char>& payload) {
     std::string header = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") +
                          ", 'shape': (" + std::to_string(rows) + ", " + std::to_string(cols) + "), }";
     const std::size_t prefix = major == 1 ? 10 : 12;
@@ -134,11 +135,14 @@ TEST_CASE("import round trips: whitespace matrix, CSV, x-y-z, npy") {
         char buffer[128];
         for (int j = 19; j >= 0; --j)
             for (int i = 0; i < 24; ++i) {
-                std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g\n", 100.0 + i * 2.0, -7.0 + j * 2.0, original(i, j) / 1e-6);
+                std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g\n", 100.0 + i * 2.0, -7.0 + j * 2.0,
+                              original(i, j) / 1e-6);
                 text += buffer;
             }
-        std::map<std::string, ParamValue> values{{"levelling", std::string("none")}, {"height_unit", 1e-6},
-                                                 {"lateral_unit", 1e-6}, {"skip_lines", 1LL},
+        std::map<std::string, ParamValue> values{{"levelling", std::string("none")},
+                                                 {"height_unit", 1e-6},
+                                                 {"lateral_unit", 1e-6},
+                                                 {"skip_lines", 1LL},
                                                  {"file", write_text("points.xyz", text)}};
         REQUIRE(((import(scene, values) - original).abs() <= 4.5e-16 * original.abs()).all());
     }
@@ -264,7 +268,8 @@ TEST_CASE("levelling removes a known plane") {
     Field roughness(nx, ny), tilted(nx, ny);
     for (int i = 0; i < nx; ++i)
         for (int j = 0; j < ny; ++j) {
-            roughness(i, j) = 1e-7 * std::cos(2 * std::numbers::pi * 3 * i / nx) * std::cos(2 * std::numbers::pi * 2 * j / ny);
+            roughness(i, j) =
+                1e-7 * std::cos(2 * std::numbers::pi * 3 * i / nx) * std::cos(2 * std::numbers::pi * 2 * j / ny);
             tilted(i, j) = roughness(i, j) + 5e-6 + 2e-3 * i * dx - 4e-3 * j * dy;
         }
     Field levelled = tilted;
@@ -287,12 +292,15 @@ TEST_CASE("levelling removes a known plane") {
         text += "\n";
     }
     const auto path = write_text("tilted.txt", text);
-    const Field imported = import(scene, {{"file", path}, {"pixel_size", std::vector<double>{dx, dy}},
-                                          {"resample", false}, {"levelling", std::string("plane")}},
+    const Field imported = import(scene,
+                                  {{"file", path},
+                                   {"pixel_size", std::vector<double>{dx, dy}},
+                                   {"resample", false},
+                                   {"levelling", std::string("plane")}},
                                   nullptr);
     REQUIRE((imported - roughness).abs().maxCoeff() < 1e-18);
-    const Field mean_only = import(scene, {{"file", path}, {"pixel_size", std::vector<double>{dx, dy}},
-                                           {"levelling", std::string("mean")}});
+    const Field mean_only = import(
+        scene, {{"file", path}, {"pixel_size", std::vector<double>{dx, dy}}, {"levelling", std::string("mean")}});
     REQUIRE(std::abs(mean_only.mean()) < 1e-20);
     REQUIRE((mean_only - roughness).abs().maxCoeff() > 1e-8);  // the tilt is still there
 }
@@ -334,7 +342,8 @@ TEST_CASE("moving-average resampling of known functions") {
     const Field filtered = numerics::moving_average_resample(wave, fine_dx, 1e-6, 2e-6, 1e-6);
     const double k = 2 * std::numbers::pi / wavelength;
     for (int i = 0; i < filtered.rows(); ++i)
-        REQUIRE(filtered(i, 0) == Approx(std::sin(k * (i + 0.5) * 2e-6) * std::sin(k * 1e-6) / (k * 1e-6)).margin(2e-3));
+        REQUIRE(filtered(i, 0) ==
+                Approx(std::sin(k * (i + 0.5) * 2e-6) * std::sin(k * 1e-6) / (k * 1e-6)).margin(2e-3));
     REQUIRE_THROWS_AS(numerics::moving_average_resample(fine, 1e-6, 1e-6, 0.5e-6, 1e-6), std::invalid_argument);
 
     // through the plugin: 480 x 480 pixels of 1 um onto a 240 x 240 grid of 2 um (Paper C)
@@ -343,8 +352,9 @@ TEST_CASE("moving-average resampling of known functions") {
     numerics::write_npy(path, measured);
     const Scene scene = make_scene(240, 240, 2e-6, Boundary::line_contact, steel(), steel());
     TestContext context(scene);
-    const Field imported = import(scene, {{"file", path}, {"pixel_size", std::vector<double>{1e-6}},
-                                          {"levelling", std::string("none")}}, &context);
+    const Field imported =
+        import(scene, {{"file", path}, {"pixel_size", std::vector<double>{1e-6}}, {"levelling", std::string("none")}},
+               &context);
     REQUIRE((imported - numerics::moving_average_resample(measured, 1e-6, 1e-6, 2e-6, 2e-6)).abs().maxCoeff() == 0.0);
     REQUIRE(context.scalar("rq") < std::sqrt(measured.square().mean()));  // the filter smooths
     REQUIRE(context.scalars.count("skewness") == 1);
@@ -358,8 +368,8 @@ TEST_CASE("cropping, placement offset and periodic tiling") {
     const Field measured = rough_field(30, 26, 1e-6, 4);
     const auto path = (scratch_dir() / "crop.npy").string();
     numerics::write_npy(path, measured);
-    const std::map<std::string, ParamValue> base{{"file", path}, {"pixel_size", std::vector<double>{1e-6}},
-                                                 {"levelling", std::string("none")}};
+    const std::map<std::string, ParamValue> base{
+        {"file", path}, {"pixel_size", std::vector<double>{1e-6}}, {"levelling", std::string("none")}};
     const Scene scene = make_scene(10, 8, 1e-6, Boundary::non_periodic, steel(), steel());
 
     auto values = base;
@@ -401,15 +411,18 @@ TEST_CASE("example data file of workflows/examples/measured_surface.json") {
     REQUIRE(fs::exists(data));
     const Scene scene = make_scene(16, 16, 2e-6, Boundary::non_periodic, steel(), steel());
     TestContext context(scene);
-    const Field imported = import(scene, {{"file", data.string()}, {"height_unit", 1e-6},
-                                          {"pixel_size", std::vector<double>{1e-6, 1e-6}},
-                                          {"levelling", std::string("plane")}},
+    const Field imported = import(scene,
+                                  {{"file", data.string()},
+                                   {"height_unit", 1e-6},
+                                   {"pixel_size", std::vector<double>{1e-6, 1e-6}},
+                                   {"levelling", std::string("plane")}},
                                   &context);
     Field raw = tribosim::numerics::read_npy_field(  // reference: the same steps by hand
         [&] {
             // read through the matrix path with levelling off, then level and block-average here
             const Scene full = make_scene(32, 32, 1e-6, Boundary::non_periodic, steel(), steel());
-            const Field heights = import(full, {{"file", data.string()}, {"height_unit", 1e-6},
+            const Field heights = import(full, {{"file", data.string()},
+                                                {"height_unit", 1e-6},
                                                 {"pixel_size", std::vector<double>{1e-6}},
                                                 {"levelling", std::string("none")}});
             const auto path = (scratch_dir() / "example_raw.npy").string();

@@ -1,8 +1,8 @@
 // surface.sphere: h = -(r^2)/(2R) (parabolic, Hertz) or -(R - sqrt(R^2 - r^2)) (exact sphere).
 #include <string>
 
-#include "tribosim/sdk.hpp"
 #include "tribosim/numerics/surface_contribution.hpp"
+#include "tribosim/sdk.hpp"
 
 namespace {
 
@@ -24,9 +24,10 @@ public:
         profile.exact = params.string("profile") == "exact";
         profile.placement = placement(params);
         if (profile.exact && tribosim::numerics::max_distance_from_apex(scene.grid, profile) > profile.radius_x)
-            throw tribosim::ParameterError("radius", "the grid reaches beyond the sphere (distance from the apex " +
-                                                         std::to_string(tribosim::numerics::max_distance_from_apex(
-                                                             scene.grid, profile)) + " m > R)");
+            throw tribosim::ParameterError(
+                "radius", "the grid reaches beyond the sphere (distance from the apex " +
+                              std::to_string(tribosim::numerics::max_distance_from_apex(scene.grid, profile)) +
+                              " m > R)");
         contribution_ = scene.grid.zeros();
         tribosim::numerics::add_quadric_profile(scene.grid, profile, contribution_);
     }

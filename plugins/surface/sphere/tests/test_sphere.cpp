@@ -20,10 +20,12 @@ Field run_sphere(const Scene& scene, const std::map<std::string, ParamValue>& va
 TEST_CASE("surface.sphere: parabolic and exact profiles against the formulas") {
     const Scene scene = make_scene(32, 32, 10e-6, Boundary::non_periodic, steel(), steel());
     const double radius = 1e-3, xc = 20e-6, yc = -15e-6;
-    const Field parabolic = run_sphere(scene, {{"body", std::string("upper")}, {"radius", radius},
-                                               {"centre", std::vector<double>{xc, yc}}});
-    const Field exact = run_sphere(scene, {{"body", std::string("upper")}, {"radius", radius},
-                                           {"profile", std::string("exact")}, {"centre", std::vector<double>{xc, yc}}});
+    const Field parabolic = run_sphere(
+        scene, {{"body", std::string("upper")}, {"radius", radius}, {"centre", std::vector<double>{xc, yc}}});
+    const Field exact = run_sphere(scene, {{"body", std::string("upper")},
+                                           {"radius", radius},
+                                           {"profile", std::string("exact")},
+                                           {"centre", std::vector<double>{xc, yc}}});
     double max_difference = 0.0;
     for (int i = 0; i < 32; ++i)
         for (int j = 0; j < 32; ++j) {
@@ -33,8 +35,10 @@ TEST_CASE("surface.sphere: parabolic and exact profiles against the formulas") {
             REQUIRE(exact(i, j) == Approx(-(radius - std::sqrt(radius * radius - r2))).epsilon(1e-12).margin(1e-18));
             // exact lies below the parabola by r^4/(8 R^3) + r^6/(16 R^5) + O(r^8/R^7) (series of the root)
             const double difference = parabolic(i, j) - exact(i, j);
-            REQUIRE(difference == Approx(r2 * r2 / (8 * std::pow(radius, 3)) + r2 * r2 * r2 / (16 * std::pow(radius, 5)))
-                                      .epsilon(0.005).margin(1e-18));
+            REQUIRE(difference ==
+                    Approx(r2 * r2 / (8 * std::pow(radius, 3)) + r2 * r2 * r2 / (16 * std::pow(radius, 5)))
+                        .epsilon(0.005)
+                        .margin(1e-18));
             max_difference = std::max(max_difference, difference);
         }
     REQUIRE(max_difference > 0.0);
@@ -42,9 +46,10 @@ TEST_CASE("surface.sphere: parabolic and exact profiles against the formulas") {
 
 TEST_CASE("surface.sphere: exact sphere smaller than the grid is refused") {
     const Scene scene = make_scene(32, 32, 10e-6, Boundary::non_periodic, steel(), steel());
-    REQUIRE_THROWS_AS(configured_plugin<SurfaceModel>(
-                          {{"body", std::string("upper")}, {"radius", 100e-6}, {"profile", std::string("exact")}}, scene),
-                      ParameterError);
+    REQUIRE_THROWS_AS(
+        configured_plugin<SurfaceModel>(
+            {{"body", std::string("upper")}, {"radius", 100e-6}, {"profile", std::string("exact")}}, scene),
+        ParameterError);
     // the parabolic profile has no such limit
     REQUIRE_NOTHROW(configured_plugin<SurfaceModel>({{"body", std::string("upper")}, {"radius", 100e-6}}, scene));
 }

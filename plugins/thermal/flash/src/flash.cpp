@@ -61,8 +61,8 @@ public:
         critical_temperature_ = params.number("critical_temperature");
         options_.krylov.tolerance = params.number("tolerance");
         options_.krylov.max_iterations = static_cast<int>(params.integer("max_iterations"));
-        options_.method = params.string("solver") == "gmres" ? numerics::KrylovMethod::gmres
-                                                             : numerics::KrylovMethod::bicgstab;
+        options_.method =
+            params.string("solver") == "gmres" ? numerics::KrylovMethod::gmres : numerics::KrylovMethod::bicgstab;
         options_.restart = static_cast<int>(params.integer("restart"));
         options_.quadrature.tolerance = params.number("quadrature_tolerance");
 
@@ -77,7 +77,8 @@ public:
             const Body& body = scene.bodies[b];
             const Material& m = body.material;
             const std::string where = "scene.materials." + m.name;
-            if (!(m.conductivity > 0.0)) throw InputError(where + ".conductivity", "thermal.flash needs a conductivity");
+            if (!(m.conductivity > 0.0))
+                throw InputError(where + ".conductivity", "thermal.flash needs a conductivity");
             if (!(m.density > 0.0)) throw InputError(where + ".density", "thermal.flash needs a density");
             if (!(m.specific_heat > 0.0))
                 throw InputError(where + ".specific_heat", "thermal.flash needs a specific heat");

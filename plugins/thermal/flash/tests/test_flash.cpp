@@ -4,15 +4,15 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <iostream>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <numbers>
 
-#include "tribosim/testing.hpp"
-#include "tribosim/numerics/flash_temperature.hpp"
 #include "reference_quadrature.hpp"
+#include "tribosim/numerics/flash_temperature.hpp"
+#include "tribosim/testing.hpp"
 
 using namespace tribosim;
 using namespace tribosim::testing;
@@ -21,9 +21,13 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-std::unique_ptr<ProcessNode> make_flash() { return linked_plugin<ThermalModel>(); }
+std::unique_ptr<ProcessNode> make_flash() {
+    return linked_plugin<ThermalModel>();
+}
 
-const ParameterSchema& flash_schema() { return linked_schema(); }
+const ParameterSchema& flash_schema() {
+    return linked_schema();
+}
 
 Material zirconia() {
     Material m;
@@ -154,8 +158,7 @@ Field circle_flux(const Grid& grid, double radius, double peak, bool hertz) {
 
 }  // namespace
 
-TEST_CASE("Stationary uniform square: centre temperature equals 4 ln(1 + sqrt 2) / pi q l / K",
-          "[flash][validation]") {
+TEST_CASE("Stationary uniform square: centre temperature equals 4 ln(1 + sqrt 2) / pi q l / K", "[flash][validation]") {
     const int n = 33, cells = 11;
     const double h = 1e-6, flux = 1e9, l = 0.5 * cells * h;
     Run run(make_scene(n, n, h, Boundary::non_periodic, steel(), steel()));
@@ -235,11 +238,15 @@ TEST_CASE("Transient square source: maximum vs Fourier number reaches the steady
             run_flash(run, {{"source", std::string("heat_flux_field")},
                             {"partition", std::string("none_body1")},
                             {"heating_time", time}});
-            // centre of a stationary square: sqrt(kappa) / (2 K sqrt(pi)) int_0^sqrt(t) 4 erf(l / (2 sqrt(kappa) w))^2 dw
+            // centre of a stationary square: sqrt(kappa) / (2 K sqrt(pi)) int_0^sqrt(t) 4 erf(l / (2 sqrt(kappa) w))^2
+            // dw
             const double reference =
                 flux * std::sqrt(kappa) / (2.0 * conductivity * std::sqrt(pi)) *
-                simpson([&](double w) { return w == 0.0 ? 4.0 : 4.0 * std::pow(std::erf(l / (2.0 * std::sqrt(kappa) * w)), 2); },
-                        0.0, std::sqrt(time), 1e-14);
+                simpson(
+                    [&](double w) {
+                        return w == 0.0 ? 4.0 : 4.0 * std::pow(std::erf(l / (2.0 * std::sqrt(kappa) * w)), 2);
+                    },
+                    0.0, std::sqrt(time), 1e-14);
             CHECK(run.t1()(n / 2, n / 2) - 293.15 == Approx(reference).epsilon(1e-7));
             if (fourier == 1e-3)  // 1D penetration 2 q sqrt(kappa t / pi) / K
                 CHECK(reference == Approx(2.0 * flux * std::sqrt(kappa * time / pi) / conductivity).epsilon(1e-6));
@@ -304,8 +311,10 @@ TEST_CASE("Circular sources: uniform centre q a / K, Hertz centre pi q0 a / (4 K
     Field square = grid.zeros();
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-            const double ox = std::max(0.0, std::min(grid.x(i) + 0.5 * h, half_side) - std::max(grid.x(i) - 0.5 * h, -half_side));
-            const double oy = std::max(0.0, std::min(grid.y(j) + 0.5 * h, half_side) - std::max(grid.y(j) - 0.5 * h, -half_side));
+            const double ox =
+                std::max(0.0, std::min(grid.x(i) + 0.5 * h, half_side) - std::max(grid.x(i) - 0.5 * h, -half_side));
+            const double oy =
+                std::max(0.0, std::min(grid.y(j) + 0.5 * h, half_side) - std::max(grid.y(j) - 0.5 * h, -half_side));
             square(i, j) = peak * ox * oy / (h * h);
         }
     CHECK(square.sum() == Approx(uniform.sum()).epsilon(2e-3));
@@ -315,11 +324,11 @@ TEST_CASE("Circular sources: uniform centre q a / K, Hertz centre pi q0 a / (4 K
     INFO("square / Hertz " << square_moving / hertz_moving << ", square / uniform circle "
                            << square_moving / uniform_moving);
     if (std::getenv("TRIBOSIM_REPORT"))
-        std::cout << "circles (40x40 over 2.5 a): uniform centre / (q a / K) " << uniform_max / (peak * radius / conductivity)
-                  << ", Hertz centre / (pi q0 a / 4K) " << hertz_max / (pi * 1.5 * peak * radius / (4.0 * conductivity))
-                  << ", Pe 0.7: square/Hertz " << square_moving / hertz_moving << ", square/uniform circle "
-                  << square_moving / uniform_moving << ", stationary square/Hertz "
-                  << max_rise(square, 0.0).first / hertz_max << "\n";
+        std::cout << "circles (40x40 over 2.5 a): uniform centre / (q a / K) "
+                  << uniform_max / (peak * radius / conductivity) << ", Hertz centre / (pi q0 a / 4K) "
+                  << hertz_max / (pi * 1.5 * peak * radius / (4.0 * conductivity)) << ", Pe 0.7: square/Hertz "
+                  << square_moving / hertz_moving << ", square/uniform circle " << square_moving / uniform_moving
+                  << ", stationary square/Hertz " << max_rise(square, 0.0).first / hertz_max << "\n";
     CHECK(square_moving / hertz_moving == Approx(0.82).margin(0.05));
     CHECK(square_moving / uniform_moving == Approx(1.0).margin(0.03));
 }
@@ -380,8 +389,7 @@ TEST_CASE("Paper A zirconia ball on steel plate: max temperature vs speed, heat 
         INFO("V = " << speed << " m/s, Pe = " << peclet);
         // all heat into the plate: at low Pe the stationary Hertz centre value pi q0 a / (4 K)
         const double plate_rise = plate_only->context.scalar("max_temperature_rise");
-        if (speed == 0.01)
-            CHECK(plate_rise == Approx(pi * q0 * setup.contact_radius / (4.0 * 45.0)).epsilon(0.05));
+        if (speed == 0.01) CHECK(plate_rise == Approx(pi * q0 * setup.contact_radius / (4.0 * 45.0)).epsilon(0.05));
         // heat into the ball lowers the maximum (Paper A Fig. 3), most heat goes into the steel
         const double local_rise = local->context.scalar("max_temperature_rise");
         CHECK(local_rise < plate_rise);
@@ -473,9 +481,9 @@ TEST_CASE("Loop time: a stationary body on a line-contact grid is heated since t
     {
         auto steady = make_flash();
         CHECK_THROWS_AS(steady->configure(make_params(flash_schema(), {}), scene), ParameterError);
-        CHECK_THROWS_AS(steady->configure(make_params(flash_schema(), {{"loop_time", true}, {"heating_time", 1.0}}),
-                                          scene),
-                        ParameterError);
+        CHECK_THROWS_AS(
+            steady->configure(make_params(flash_schema(), {{"loop_time", true}, {"heating_time", 1.0}}), scene),
+            ParameterError);
     }
     Run run(scene);
     run.context.fields["pressure"] = pressure;
@@ -499,7 +507,8 @@ TEST_CASE("Loop time: a stationary body on a line-contact grid is heated since t
         Field rise;
         reference.temperature_rise(pin, numerics::KernelQuadrature{}, flux1, rise);
         const Field expected = scene.bodies[0].bulk_temperature + rise.array();
-        CHECK((run.t1() - expected).abs().maxCoeff() <= 1e-6 * (expected - scene.bodies[0].bulk_temperature).maxCoeff());
+        CHECK((run.t1() - expected).abs().maxCoeff() <=
+              1e-6 * (expected - scene.bodies[0].bulk_temperature).maxCoeff());
         // the longer the pin has been heated, the hotter it is and the less heat it takes
         const double hottest = run.context.scalar("max_temperature");
         if (increment > 0) CHECK(hottest > previous);
@@ -565,9 +574,11 @@ TEST_CASE("Hard cases stay stable", "[flash][hard]") {
         single(n / 2, n / 2) = flux;
         auto run = run_case(material, zirconia(), 3.0, 0.0, single, {{"partition", std::string("local")}});
         CHECK(run->context.converged);
-        CHECK(std::abs(run->t1()(n / 2, n / 2) - run->t2()(n / 2, n / 2)) < 1e-8 * run->context.scalar("max_temperature_rise"));
+        CHECK(std::abs(run->t1()(n / 2, n / 2) - run->t2()(n / 2, n / 2)) <
+              1e-8 * run->context.scalar("max_temperature_rise"));
         auto global = run_case(material, zirconia(), 3.0, 0.0, single, {{"partition", std::string("global")}});
-        CHECK(global->context.scalar("partition_to_body1") == Approx(run->context.scalar("partition_to_body1")).epsilon(1e-9));
+        CHECK(global->context.scalar("partition_to_body1") ==
+              Approx(run->context.scalar("partition_to_body1")).epsilon(1e-9));
     }
     SECTION("all-zero heat input") {
         const Field zero = Field::Zero(n, n);
@@ -593,9 +604,9 @@ TEST_CASE("Parameter and scene errors", "[flash]") {
     Scene no_conductivity = setup.scene(1.0);
     no_conductivity.bodies[0].material.conductivity = 0.0;
     CHECK_THROWS_AS(node->configure(make_params(flash_schema(), {}), no_conductivity), InputError);
-    CHECK_THROWS_AS(node->configure(make_params(flash_schema(), {{"contact_time", true}, {"heating_time", 1.0}}),
-                                    setup.scene(1.0)),
-                    ParameterError);
+    CHECK_THROWS_AS(
+        node->configure(make_params(flash_schema(), {{"contact_time", true}, {"heating_time", 1.0}}), setup.scene(1.0)),
+        ParameterError);
 }
 
 // Tables for docs/validation.md and the expected values of the validation workflows
@@ -620,13 +631,14 @@ TEST_CASE("Report: validation tables", "[.report]") {
             run_flash(run, {{"source", std::string("heat_flux_field")}, {"partition", std::string("none_body1")}});
             const double time = seconds(start);
             const double grid_max = run.context.scalar("max_temperature_rise") / unit;
-            const double continuous = golden_maximum(
-                [&](double x) { return moving_square_polar(x, 0.0, l, speed, conductivity, kappa); }, -l, l) *
+            const double continuous =
+                golden_maximum([&](double x) { return moving_square_polar(x, 0.0, l, speed, conductivity, kappa); }, -l,
+                               l) *
                 flux / unit;
             const double limit = peclet < 1 ? 4.0 * std::log(1.0 + std::sqrt(2.0)) / pi : 2.0 / std::sqrt(pi * peclet);
             std::cout << peclet << " " << grid_max << " " << continuous << " " << grid_max / continuous - 1 << " "
-                      << limit << " " << (run.context.scalar("mean_contact_temperature") - 293.15) / unit << " "
-                      << time << "\n";
+                      << limit << " " << (run.context.scalar("mean_contact_temperature") - 293.15) / unit << " " << time
+                      << "\n";
         }
     }
     {
@@ -651,8 +663,10 @@ TEST_CASE("Report: validation tables", "[.report]") {
     {
         std::cout << "moving_square_source workflow: l = 50 um, V = 1 m/s, q = 1e8, steel, 64 points over 320 um\n";
         const double l = 50e-6, speed = 1.0, flux = 1e8;
-        const double continuous = golden_maximum(
-            [&](double x) { return moving_square_polar(x, 0.0, l, speed, conductivity, kappa); }, -l, l) * flux;
+        const double continuous =
+            golden_maximum([&](double x) { return moving_square_polar(x, 0.0, l, speed, conductivity, kappa); }, -l,
+                           l) *
+            flux;
         const int n = 64;
         const double h = 320e-6 / n;
         Scene scene = make_scene(n, n, h, Boundary::non_periodic, material, material);
@@ -675,8 +689,8 @@ TEST_CASE("Report: validation tables", "[.report]") {
             std::vector<double> out;
             double local_time = 0;
             int iterations = 0;
-            for (auto [partition, bulk] : {std::pair{"none_body2", 293.15}, {"local", 293.15}, {"global", 293.15},
-                                           {"local", 393.15}}) {
+            for (auto [partition, bulk] :
+                 {std::pair{"none_body2", 293.15}, {"local", 293.15}, {"global", 293.15}, {"local", 393.15}}) {
                 Run run(setup.scene(speed, bulk));
                 run.context.fields["pressure"] = setup.pressure(run.context.scene().grid);
                 const auto start = clock::now();

@@ -42,8 +42,10 @@ public:
                 double mean = 0.0;
                 if (shape == "rectangle") {
                     // exact overlap fraction of the cell with the rectangle
-                    const double ox = std::max(0.0, std::min(x0 + 0.5 * grid.dx, a_x) - std::max(x0 - 0.5 * grid.dx, -a_x));
-                    const double oy = std::max(0.0, std::min(y0 + 0.5 * grid.dy, a_y) - std::max(y0 - 0.5 * grid.dy, -a_y));
+                    const double ox =
+                        std::max(0.0, std::min(x0 + 0.5 * grid.dx, a_x) - std::max(x0 - 0.5 * grid.dx, -a_x));
+                    const double oy =
+                        std::max(0.0, std::min(y0 + 0.5 * grid.dy, a_y) - std::max(y0 - 0.5 * grid.dy, -a_y));
                     mean = peak * ox * oy / grid.cell_area();
                 } else {
                     mean = peak * circle_mean(x0, y0, grid.dx, grid.dy, a_x, shape == "hertz");

@@ -31,7 +31,7 @@ TEST_CASE("prescribed flux: total heat and peak of each shape", "[prescribed_flu
         const Field q = run(scene, {{"half_width", 10.3e-6}, {"heat_flux", 2e9}}, context);
         CHECK(context.scalar("total_heat") == Approx(4.0 * 10.3e-6 * 10.3e-6 * 2e9).epsilon(1e-12));
         CHECK(q.maxCoeff() == Approx(2e9).epsilon(1e-12));
-        CHECK((q - q.reverse()).abs().maxCoeff() < 1e-3);           // symmetric about the centre
+        CHECK((q - q.reverse()).abs().maxCoeff() < 1e-3);  // symmetric about the centre
         CHECK((q - q.transpose()).abs().maxCoeff() < 1e-3);
     }
     SECTION("rectangle by total heat") {
@@ -63,10 +63,10 @@ TEST_CASE("prescribed flux: total heat and peak of each shape", "[prescribed_flu
     }
     SECTION("half_width_y only for rectangles") {
         auto plugin = linked_plugin<ThermalModel>();
-        CHECK_THROWS_AS(plugin->configure(make_params(linked_schema(), {{"shape", std::string("circle")},
-                                                                         {"half_width", a},
-                                                                         {"half_width_y", a}}),
-                                          scene),
-                        ParameterError);
+        CHECK_THROWS_AS(
+            plugin->configure(make_params(linked_schema(),
+                                          {{"shape", std::string("circle")}, {"half_width", a}, {"half_width_y", a}}),
+                              scene),
+            ParameterError);
     }
 }

@@ -12,15 +12,16 @@ class ArchardWear final : public WearLaw {
 public:
     static ParameterSchema schema() {
         return ParameterSchema()
-            .number("coefficient", "m^2/N", "specific wear rate k, m^3 per N of load and m of sliding (leave 0 "
-                    "with coefficient_node)", 0.0, {0.0})
-            .node("coefficient_node", "wear_coefficient", "local coefficient k(p, T, mu) (replaces coefficient)",
-                  false)
+            .number("coefficient", "m^2/N",
+                    "specific wear rate k, m^3 per N of load and m of sliding (leave 0 "
+                    "with coefficient_node)",
+                    0.0, {0.0})
+            .node("coefficient_node", "wear_coefficient", "local coefficient k(p, T, mu) (replaces coefficient)", false)
             .body("body", "body that receives the fraction `split` of the wear")
             .number("split", "1", "fraction of the worn volume given to `body`; the rest goes to the other body", 1.0,
                     {0.0, 1.0})
-            .number("track_length", "m", "track length over which a moving body's wear is spread (0: grid length)",
-                    0.0, {0.0});
+            .number("track_length", "m", "track length over which a moving body's wear is spread (0: grid length)", 0.0,
+                    {0.0});
     }
 
     void configure(const Params& params, const Scene& scene) override {
@@ -74,7 +75,7 @@ public:
     }
 
 private:
-    double coefficient_ = 0.0;   // m^2/N
+    double coefficient_ = 0.0;  // m^2/N
     const WearCoefficient* local_coefficient_ = nullptr;
     double track_length_ = 0.0;  // m
     Grid grid_;

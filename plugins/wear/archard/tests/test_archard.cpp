@@ -139,7 +139,7 @@ TEST_CASE("Archard repeated passes of a coupled group count once; increment 0 re
     context.begin_increment(1);
     law->run(context);
     context.fields["pressure"] = Field::Constant(4, 4, 2e9);  // a coupling iteration changed p
-    context.begin_coupling_iteration(1, law->io());            // the kernel restores the old depth
+    context.begin_coupling_iteration(1, law->io());           // the kernel restores the old depth
     law->run(context);
     CHECK(context.field("wear_depth.pin").maxCoeff() == Approx(3.0 * step).epsilon(1e-12));
     CHECK(context.scalar("wear_volume") == Approx(3.0 * step * scene.grid.area()).epsilon(1e-12));

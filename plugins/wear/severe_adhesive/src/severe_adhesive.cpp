@@ -43,10 +43,9 @@ ParameterSchema SevereAdhesiveWear::schema() {
         .number("yield_stress", "Pa", "tensile yield stress; 0 takes the yield stress of the body's material", 0.0,
                 {0.0})
         .string("failure", "how a failed boundary layer is recognised", "temperature", {"temperature", "friction"})
-        .number("critical_temperature", "K", "critical temperature of the boundary layer (failure = temperature)",
-                0.0, {0.0})
-        .string("temperature_body", "whose surface temperature decides: \"both\" (the maximum) or a body name",
-                "both")
+        .number("critical_temperature", "K", "critical temperature of the boundary layer (failure = temperature)", 0.0,
+                {0.0})
+        .string("temperature_body", "whose surface temperature decides: \"both\" (the maximum) or a body name", "both")
         .number("friction_threshold", "1", "friction coefficient above which the layer failed (failure = friction)",
                 0.25, {0.0, std::numeric_limits<double>::infinity(), true});
 }
@@ -68,8 +67,8 @@ void SevereAdhesiveWear::configure(const Params& params, const Scene& scene) {
     if (failure_ == Failure::temperature && !(critical_temperature_ > 0.0))
         throw ParameterError("critical_temperature", "must be given (> 0 K) with failure = temperature");
     friction_threshold_ = params.number("friction_threshold");
-    temperature_fields_ = numerics::temperature_field_names(scene, params.string("temperature_body"),
-                                                            "temperature_body");
+    temperature_fields_ =
+        numerics::temperature_field_names(scene, params.string("temperature_body"), "temperature_body");
     output_field_ = "adhesive_wear_depth." + scene.bodies[worn].name;
     grid_ = scene.grid;
 }

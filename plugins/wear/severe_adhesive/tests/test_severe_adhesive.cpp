@@ -85,9 +85,9 @@ TEST_CASE("severe removal takes the surface-connected zone above yield only", "[
 
     TestContext context(scene);
     context.volumes["von_mises"] = constructed_von_mises();
-    context.fields["temperature.pin"] = Field::Constant(5, 5, 500.0);   // failed everywhere ...
+    context.fields["temperature.pin"] = Field::Constant(5, 5, 500.0);  // failed everywhere ...
     context.fields["temperature.disk"] = Field::Constant(5, 5, 300.0);
-    context.fields["temperature.pin"](2, 1) = 400.0;                    // ... except here
+    context.fields["temperature.pin"](2, 1) = 400.0;  // ... except here
     law->run(context);
 
     const Field& depth = context.field("adhesive_wear_depth.pin");
@@ -98,7 +98,7 @@ TEST_CASE("severe removal takes the surface-connected zone above yield only", "[
     CHECK(depth(3, 3) == 0.0);                   // subsurface zone: not connected
     CHECK(depth(3, 4) == 0.0);
     CHECK(depth(4, 3) == 0.0);
-    CHECK(depth(4, 0) == 0.0);                   // at yield, not beyond
+    CHECK(depth(4, 0) == 0.0);  // at yield, not beyond
     CHECK(depth.sum() == Approx(8.0 * kLayer).epsilon(1e-14));
     CHECK(context.scalar("removed_volume") == Approx(8.0 * kLayer * scene.grid.cell_area()).epsilon(1e-14));
     CHECK(context.scalar("max_removed_depth") == Approx(4.0 * kLayer));

@@ -11,8 +11,8 @@
 // at a time (distinct objects may run concurrently).
 //
 // A kernel that is point-symmetric, K(-di, -dj) = K(di, dj) (Boussinesq, Cerruti on the normal
-// displacement is not), has a real spectrum; it is detected (to 1e-12 of the largest coefficient) and stored as real numbers, halving
-// memory and work of the spectral product.
+// displacement is not), has a real spectrum; it is detected (to 1e-12 of the largest coefficient) and stored as real
+// numbers, halving memory and work of the spectral product.
 #include <complex>
 #include <functional>
 #include <memory>
@@ -57,8 +57,8 @@ public:
     // K = G dx dy of a continuous kernel G this is the Fourier transform of G,
     // integral G(x, y) exp(-i (kx x + ky y)) dx dy. kx runs over 2 pi m / (padded_nx dx),
     // m = -(padded_nx / 2) .. (padded_nx - 1) / 2; ky over 2 pi l / (padded_ny dy), l = 0 .. padded_ny / 2.
-    KernelSpectrum spectrum_from_frequency(const std::function<std::complex<double>(double kx, double ky)>&
-                                               frequency_response) const;
+    KernelSpectrum spectrum_from_frequency(
+        const std::function<std::complex<double>(double kx, double ky)>& frequency_response) const;
 
     // out = K * in. `in` and `out` are nx-by-ny; they may alias.
     void apply(const KernelSpectrum& kernel, const Field& in, Field& out) const;

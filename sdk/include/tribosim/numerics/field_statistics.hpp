@@ -13,7 +13,9 @@
 namespace tribosim::numerics {
 
 // A cell is in contact where contact_mask > 0.5 (the mask is 0 or 1).
-inline bool in_contact(double mask_value) { return mask_value > 0.5; }
+inline bool in_contact(double mask_value) {
+    return mask_value > 0.5;
+}
 
 // sum(value * weight) / sum(weight) over all cells, e.g. the overall (load-weighted) friction
 // coefficient sum(mu p) / sum(p). nullopt when sum(weight) <= 0.

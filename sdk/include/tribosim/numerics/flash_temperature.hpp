@@ -39,8 +39,8 @@ struct FlashOptions {
 };
 
 struct FlashBody {
-    HeatedBody heated;                // speed, conductivity, diffusivity, heating time
-    double bulk_temperature = 0.0;    // K
+    HeatedBody heated;              // speed, conductivity, diffusivity, heating time
+    double bulk_temperature = 0.0;  // K
 };
 
 struct FlashResult {
@@ -51,7 +51,7 @@ struct FlashResult {
     double residual = 0.0;            // relative residual of the partition equations
     bool converged = true;
     int contact_nodes = 0;
-    double kernel_seconds = 0.0;      // time spent building kernels and spectra in this solve
+    double kernel_seconds = 0.0;  // time spent building kernels and spectra in this solve
 };
 
 class FlashTemperature {
@@ -64,8 +64,7 @@ public:
     // heat_flux: generated heat q (W/m^2); contact: > 0 where heat may pass into the bodies.
     // Outputs are resized to the grid. A local solve warm-starts from the previous partition.
     FlashResult solve(const FlashBody& body1, const FlashBody& body2, const Field& heat_flux, const Field& contact,
-                      const FlashOptions& options, Field& temperature1, Field& temperature2,
-                      Field& partition_factor);
+                      const FlashOptions& options, Field& temperature1, Field& temperature2, Field& partition_factor);
 
     // out = M_body * flux (temperature rise), using the cached kernel of that body.
     void temperature_rise(const HeatedBody& body, const KernelQuadrature& quadrature, const Field& flux, Field& out);
@@ -99,8 +98,7 @@ private:
     // the flux split by one factor on the contact nodes
     void split_heat(double factor, const Field& heat_flux, Field& partition_factor);
     void solve_global(const PartitionCase& problem, Temperatures& out, FlashResult& result);
-    void solve_local(const PartitionCase& problem, const FlashOptions& options, Temperatures& out,
-                     FlashResult& result);
+    void solve_local(const PartitionCase& problem, const FlashOptions& options, Temperatures& out, FlashResult& result);
     void store_local_partition(const PartitionCase& problem, Temperatures& out, FlashResult& result);
 
     Grid grid_;

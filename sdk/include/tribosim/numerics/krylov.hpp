@@ -16,13 +16,13 @@ namespace tribosim::numerics {
 using LinearOperator = std::function<void(const Eigen::VectorXd& in, Eigen::VectorXd& out)>;
 
 struct KrylovOptions {
-    double tolerance = 1e-10;  // relative residual ||b - A x|| / ||b|| to reach
-    int max_iterations = 1000; // operator applications at most (restarts included)
+    double tolerance = 1e-10;   // relative residual ||b - A x|| / ||b|| to reach
+    int max_iterations = 1000;  // operator applications at most (restarts included)
 };
 
 struct KrylovResult {
-    int iterations = 0;            // operator applications
-    double residual = 0.0;         // final true relative residual
+    int iterations = 0;     // operator applications
+    double residual = 0.0;  // final true relative residual
     bool converged = false;
 };
 
@@ -38,7 +38,7 @@ private:
     void reserve(Eigen::Index size);
     int restart_;
     std::vector<Eigen::VectorXd> basis_;  // m + 1 Arnoldi vectors
-    Eigen::MatrixXd hessenberg_;  // (m + 1) x m
+    Eigen::MatrixXd hessenberg_;          // (m + 1) x m
     Eigen::VectorXd cosines_, sines_, projected_, coefficients_;
     Eigen::VectorXd work_, residual_;
 };

@@ -29,10 +29,12 @@ double regrowth_on_layer(double rate_constant, double growth_time, double layer_
 
 // The same for any growth law: from zero, model.thickness(t_gr, T); on a layer,
 // h - model.thickness(model.time_to_grow(h, T) - t_gr, T) (h once t_gr reaches the time to grow h).
-double growth_allowance(const GrowthModel& model, GrowthAllowance allowance, double growth_time,
-                        double temperature, double layer_thickness);
+double growth_allowance(const GrowthModel& model, GrowthAllowance allowance, double growth_time, double temperature,
+                        double layer_thickness);
 
 // eq. 3-16: the plastic strain normal to the surface the layer can restore per cycle.
-inline double strain_allowance(double allowance, double layer_thickness) { return allowance / layer_thickness; }
+inline double strain_allowance(double allowance, double layer_thickness) {
+    return allowance / layer_thickness;
+}
 
 }  // namespace tribosim::numerics

@@ -44,12 +44,12 @@ struct IsotropicElasticity {
 StressTensor elastic_strain(const StressTensor& stress, const IsotropicElasticity& material);
 
 struct LayerState {
-    StressTensor trial;           // elastic trial stress of the layer, Pa
-    StressTensor stress;          // after the return, Pa
-    StressTensor plastic_strain;  // plastic strain increment (tensor components), -
-    double von_mises = 0.0;       // of the trial stress, Pa
+    StressTensor trial;                 // elastic trial stress of the layer, Pa
+    StressTensor stress;                // after the return, Pa
+    StressTensor plastic_strain;        // plastic strain increment (tensor components), -
+    double von_mises = 0.0;             // of the trial stress, Pa
     double hydrostatic_pressure = 0.0;  // p_h = -tr(trial)/3, Pa
-    double yield_stress = 0.0;    // at p_h, Pa
+    double yield_stress = 0.0;          // at p_h, Pa
     double plastic_multiplier = 0.0;    // d_lambda = equivalent plastic strain increment, -
     double plastic_strain_zz = 0.0;     // eps^layer_pl,zz, -
     bool yielded = false;
@@ -62,9 +62,8 @@ StressTensor layer_trial_stress(const StressTensor& bulk_surface_stress, double 
                                 LayerStressForm form);
 
 // Trial stress and radial return at one point.
-LayerState layer_return(const StressTensor& bulk_surface_stress, double pressure, double traction_x,
-                        double traction_y, const IsotropicElasticity& bulk, const LayerProperties& layer,
-                        LayerStressForm form);
+LayerState layer_return(const StressTensor& bulk_surface_stress, double pressure, double traction_x, double traction_y,
+                        const IsotropicElasticity& bulk, const LayerProperties& layer, LayerStressForm form);
 
 inline double layer_indentation(double plastic_strain_zz, double balance_thickness) {
     return plastic_strain_zz < 0.0 ? -plastic_strain_zz * balance_thickness : 0.0;
@@ -76,10 +75,9 @@ inline double layer_indentation(double plastic_strain_zz, double balance_thickne
 // `properties(p)` gives the layer properties at the cell's contact pressure (call it with a
 // LayerMaterial at a temperature, or return a constant). von_mises may be null.
 template <class PropertiesAt>
-void layer_return_field(const std::array<const Field*, 6>& bulk_stress, const Field& pressure,
-                        const Field* traction_x, const Field* traction_y, const IsotropicElasticity& bulk,
-                        PropertiesAt&& properties, LayerStressForm form, Field& plastic_strain_zz,
-                        Field* von_mises = nullptr);
+void layer_return_field(const std::array<const Field*, 6>& bulk_stress, const Field& pressure, const Field* traction_x,
+                        const Field* traction_y, const IsotropicElasticity& bulk, PropertiesAt&& properties,
+                        LayerStressForm form, Field& plastic_strain_zz, Field* von_mises = nullptr);
 
 // Throws std::invalid_argument unless every field has the shape of `pressure`.
 void check_layer_field_shapes(const std::array<const Field*, 6>& bulk_stress, const Field& pressure,
@@ -87,10 +85,9 @@ void check_layer_field_shapes(const std::array<const Field*, 6>& bulk_stress, co
                               const Field* von_mises);
 
 template <class PropertiesAt>
-void layer_return_field(const std::array<const Field*, 6>& bulk_stress, const Field& pressure,
-                        const Field* traction_x, const Field* traction_y, const IsotropicElasticity& bulk,
-                        PropertiesAt&& properties, LayerStressForm form, Field& plastic_strain_zz,
-                        Field* von_mises) {
+void layer_return_field(const std::array<const Field*, 6>& bulk_stress, const Field& pressure, const Field* traction_x,
+                        const Field* traction_y, const IsotropicElasticity& bulk, PropertiesAt&& properties,
+                        LayerStressForm form, Field& plastic_strain_zz, Field* von_mises) {
     check_layer_field_shapes(bulk_stress, pressure, traction_x, traction_y, plastic_strain_zz, von_mises);
     const Eigen::Index n = pressure.size();
     for (Eigen::Index c = 0; c < n; ++c) {

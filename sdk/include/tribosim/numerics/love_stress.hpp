@@ -30,11 +30,11 @@ struct StressTensor {
 
 // Stress at (x, y, z) per unit uniform load on the rectangle [x_low, x_high] x [y_low, y_high]
 // (Pa per Pa). Finite for z > 0; at z = 0 finite away from the rectangle's edges.
-StressTensor rectangle_stress(SurfaceLoad load, double x, double y, double z, double x_low, double x_high,
-                              double y_low, double y_high, double poisson_ratio);
+StressTensor rectangle_stress(SurfaceLoad load, double x, double y, double z, double x_low, double x_high, double y_low,
+                              double y_high, double poisson_ratio);
 // The same for the rectangle |x'| <= half_width_x, |y'| <= half_width_y centred at the origin.
-StressTensor patch_stress(SurfaceLoad load, double x, double y, double z, double half_width_x,
-                          double half_width_y, double poisson_ratio);
+StressTensor patch_stress(SurfaceLoad load, double x, double y, double z, double half_width_x, double half_width_y,
+                          double poisson_ratio);
 
 // Point forces of unit magnitude at the origin (Pa per N), for checks and far fields:
 // Boussinesq (normal force into the body) and Cerruti (tangential force along +x).

@@ -88,9 +88,9 @@ private:
     Grid grid_;
     HeatedBody body_;
     KernelQuadrature quadrature_;
-    int first_x_ = 0;  // smallest x offset stored
-    int count_x_ = 0;  // x offsets stored
-    int count_y_ = 0;  // |y| offsets stored (the kernel is even in y)
+    int first_x_ = 0;        // smallest x offset stored
+    int count_x_ = 0;        // x offsets stored
+    int count_y_ = 0;        // |y| offsets stored (the kernel is even in y)
     Eigen::MatrixXd table_;  // (x offset - first_x, |y offset|)
     double max_error_estimate_ = 0.0;
     double sum_error_estimate_ = 0.0;

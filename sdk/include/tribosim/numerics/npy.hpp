@@ -13,7 +13,7 @@ namespace tribosim::numerics {
 
 struct NpyArray {
     std::vector<std::size_t> shape;
-    std::vector<double> values;  // C (row-major) order, converted to double
+    std::vector<double> values;     // C (row-major) order, converted to double
     bool single_precision = false;  // the file held float32
     std::size_t size() const;
 };

@@ -35,9 +35,9 @@ struct ContactSettings {
     double load = 0.0;      // N, load control
     double approach = 0.0;  // m, approach control (from first touch of the unloaded surfaces)
     double hardness = std::numeric_limits<double>::infinity();  // Pa, upper bound of p
-    double tolerance = 1e-10;  // on eps = dx dy sum |p - p_old| / F (B-20)
+    double tolerance = 1e-10;                                   // on eps = dx dy sum |p - p_old| / F (B-20)
     int max_iterations = 10000;
-    bool warm_start = false;   // start from the pressure passed in (else uniform / interference)
+    bool warm_start = false;  // start from the pressure passed in (else uniform / interference)
     // Precondition the conjugate gradient with the inverse of the Boussinesq operator,
     // M = E* |k| / 2 in Fourier space, applied to the free-set gap (Vollebregt 2014, J. Comput.
     // Phys. 257, 333-351): one more convolution per iteration for fewer iterations on rough
@@ -63,14 +63,14 @@ struct ContactSettings {
 
 struct ContactResult {
     bool converged = false;
-    int iterations = 0;          // conjugate gradient iterations, all coupling passes together
-    double residual = 0.0;       // final eps
-    int convolutions = 0;        // FFT convolutions done by the iterations
-    int coupling_iterations = 0; // normal/tangential fixed-point passes (1 without coupling)
-    double load = 0.0;           // N, dx dy sum p
-    double approach = 0.0;       // m
-    long contact_points = 0;     // cells with p > 0
-    long capped_points = 0;      // cells with p = H
+    int iterations = 0;           // conjugate gradient iterations, all coupling passes together
+    double residual = 0.0;        // final eps
+    int convolutions = 0;         // FFT convolutions done by the iterations
+    int coupling_iterations = 0;  // normal/tangential fixed-point passes (1 without coupling)
+    double load = 0.0;            // N, dx dy sum p
+    double approach = 0.0;        // m
+    long contact_points = 0;      // cells with p > 0
+    long capped_points = 0;       // cells with p = H
 };
 
 // The load a load-controlled solve cannot take: not finite, negative, or above hardness x domain
@@ -118,7 +118,7 @@ private:
     // free-set gap of the last iteration (Polak-Ribiere only); single precision is enough for a
     // factor that only steers the direction, and keeps the field at 4 bytes per point
     std::vector<float> previous_residual_;
-    KernelSpectrum preconditioner_;     // M = E* |k| / 2, made on the first preconditioned solve
+    KernelSpectrum preconditioner_;                  // M = E* |k| / 2, made on the first preconditioned solve
     std::vector<std::uint32_t> leaving_candidates_;  // free nodes near p = 0 (work list)
     // coupled solves only
     Field traction_displacement_;  // gap change from q = mu p

@@ -30,11 +30,11 @@ enum class SpectrumShape { gaussian, exponential, self_affine };
 
 struct RandomSurfaceSpec {
     SpectrumShape shape = SpectrumShape::gaussian;
-    double rq = 0.0;                    // m, > 0
-    double correlation_length_x = 0.0;  // m (gaussian, exponential)
-    double correlation_length_y = 0.0;  // m
-    double hurst = 0.8;                 // 1, 0 < H < 1 (self_affine)
-    double rolloff_wavelength = 0.0;    // m (self_affine), lambda_r
+    double rq = 0.0;                       // m, > 0
+    double correlation_length_x = 0.0;     // m (gaussian, exponential)
+    double correlation_length_y = 0.0;     // m
+    double hurst = 0.8;                    // 1, 0 < H < 1 (self_affine)
+    double rolloff_wavelength = 0.0;       // m (self_affine), lambda_r
     double short_cutoff_wavelength = 0.0;  // m (self_affine), lambda_s; 0: 2 cells (Nyquist)
     double long_cutoff_wavelength = 0.0;   // m (self_affine), lambda_L; 0: none
     std::uint64_t seed = 0;
@@ -61,7 +61,11 @@ inline Field gaussian_random_surface(const Grid& grid, double rq, double correla
     return random_surface(grid, spec);
 }
 
-inline double rq_from_ra(double ra) { return ra / 0.79788456080286536; }
-inline double ra_from_rq(double rq) { return rq * 0.79788456080286536; }
+inline double rq_from_ra(double ra) {
+    return ra / 0.79788456080286536;
+}
+inline double ra_from_rq(double rq) {
+    return rq * 0.79788456080286536;
+}
 
 }  // namespace tribosim::numerics

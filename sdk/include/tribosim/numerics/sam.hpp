@@ -53,32 +53,32 @@ struct SamSettings {
     // Stop (failure) when the equivalent plastic strain exceeds this during the loops (the SAM's
     // small-strain validity; beyond it a surface plastic zone may collapse and the loop diverge).
     double strain_limit = 1.0;
-    double friction = 0.0;            // mu, shear traction q = mu p on the plastic body
+    double friction = 0.0;                  // mu, shear traction q = mu p on the plastic body
     const Field* friction_field = nullptr;  // local mu (nx-by-ny); overrides `friction` when given
-    double traction_sign = 1.0;       // direction of q along x on the plastic body (+1 or -1)
-    bool counter_body_plastic = false;  // the other body has the same plastic displacement (identical bodies)
-    ContactSettings contact;          // tolerance, iterations; the load is set per step
+    double traction_sign = 1.0;             // direction of q along x on the plastic body (+1 or -1)
+    bool counter_body_plastic = false;      // the other body has the same plastic displacement (identical bodies)
+    ContactSettings contact;                // tolerance, iterations; the load is set per step
 };
 
 // Plastic state of the cuboids (carried between increments).
 struct PlasticState {
-    TensorLayers plastic_strain;                  // [component][layer], tensor strains
-    std::vector<Field> equivalent_plastic_strain; // [layer]
+    TensorLayers plastic_strain;                   // [component][layer], tensor strains
+    std::vector<Field> equivalent_plastic_strain;  // [layer]
     bool empty() const { return equivalent_plastic_strain.empty(); }
 };
 
 struct SamResult {
-    ContactResult contact;             // of the last contact solve
+    ContactResult contact;  // of the last contact solve
     bool converged = false;
-    bool plastic = false;              // any cell yielded (now or before)
-    int plastic_iterations = 0;        // return-mapping passes, all steps and contact iterations
-    int contact_iterations = 0;        // contact solves
-    double yield_residual = 0.0;       // max (sigma_vm - sigma_y) / sigma_y at the end (<= tol when converged)
-    double contact_change = 0.0;       // last relative change of the plastic displacement
-    std::string failure;               // why it did not converge
+    bool plastic = false;         // any cell yielded (now or before)
+    int plastic_iterations = 0;   // return-mapping passes, all steps and contact iterations
+    int contact_iterations = 0;   // contact solves
+    double yield_residual = 0.0;  // max (sigma_vm - sigma_y) / sigma_y at the end (<= tol when converged)
+    double contact_change = 0.0;  // last relative change of the plastic displacement
+    std::string failure;          // why it did not converge
     double max_equivalent_plastic_strain = 0.0;
-    double depth_of_max = 0.0;         // m, centre depth of that cell
-    double residual_depth = 0.0;       // m, max plastic surface displacement (both bodies)
+    double depth_of_max = 0.0;    // m, centre depth of that cell
+    double residual_depth = 0.0;  // m, max plastic surface displacement (both bodies)
     bool strain_limit_exceeded = false;
     // the plastic zone touches the deepest layer / the lateral grid edge (> 10 % of the maximum)
     bool zone_at_bottom = false;
@@ -110,8 +110,8 @@ public:
     const Field& plastic_displacement() const { return plastic_displacement_; }  // m, total gap increase
     const Field& gap() const { return gap_; }
     const Field& elastic_displacement() const { return elastic_displacement_; }
-    const std::vector<Field>& von_mises() const { return von_mises_; }            // [layer], Pa
-    const std::array<VolumeField, 6>& stress() const { return stress_; }          // total stress, Pa
+    const std::vector<Field>& von_mises() const { return von_mises_; }    // [layer], Pa
+    const std::array<VolumeField, 6>& stress() const { return stress_; }  // total stress, Pa
     // Largest elastic von Mises stress / yield stress of the last contact solve before plasticity.
     double elastic_yield_ratio() const { return elastic_yield_ratio_; }
     std::size_t memory_bytes() const;
@@ -126,7 +126,8 @@ private:
     long return_mapping(PlasticState& state);
     void update_plastic_displacement(const PlasticState& state, const SamSettings& settings);
     void summarise(const PlasticState& state, SamResult& result) const;
-    bool check_limits(const PlasticState& state, const SamSettings& settings, double overshoot, SamResult& result) const;
+    bool check_limits(const PlasticState& state, const SamSettings& settings, double overshoot,
+                      SamResult& result) const;
     // contact of the separation plus the plastic displacement, warm-started from `pressure`;
     // false (failure recorded) when it does not converge
     bool solve_contact(const Field& separation, ContactSettings& contact_settings, const PlasticState& state,

@@ -7,12 +7,10 @@ namespace {
 class MaxPressure final : public tribosim::Criterion {
 public:
     static tribosim::ParameterSchema schema() {
-        return tribosim::ParameterSchema().number("limit", "Pa", "pressure above which the contact fails",
-                                                  std::nullopt, {0.0, 1e12, true});
+        return tribosim::ParameterSchema().number("limit", "Pa", "pressure above which the contact fails", std::nullopt,
+                                                  {0.0, 1e12, true});
     }
-    void configure(const tribosim::Params& params, const tribosim::Scene&) override {
-        limit_ = params.number("limit");
-    }
+    void configure(const tribosim::Params& params, const tribosim::Scene&) override { limit_ = params.number("limit"); }
     tribosim::NodeIo io() const override { return {.reads = {"pressure"}}; }
     void run(tribosim::NodeContext& context) override {
         const double max_pressure = context.field("pressure").maxCoeff();
@@ -27,5 +25,4 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(MaxPressure, "max_pressure", "1.0.0",
-                "fails when the maximum contact pressure exceeds a limit")
+TRIBOSIM_PLUGIN(MaxPressure, "max_pressure", "1.0.0", "fails when the maximum contact pressure exceeds a limit")
