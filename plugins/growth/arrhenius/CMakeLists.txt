@@ -1,1 +1,1 @@
-tribosim_plugin(growth.arrhenius SOURCES src/arrhenius.cpp TESTS tests/test_arrhenius.cpp)
+tribosim_plugin(growth.arrhenius SOURCES src/arrhenius.cpp TESTS tests/test_arrhenius.cpp LIBRARIES tribosim::numerics)

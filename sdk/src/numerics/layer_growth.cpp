@@ -4,7 +4,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tribosim/errors.hpp"
+
 namespace tribosim::numerics {
+
+double parabolic_thickness(double rate_constant, double time) {
+    if (!(time >= 0.0)) throw InputError("time", "growth time must be non-negative");
+    return rate_constant * std::sqrt(time);
+}
+
+double parabolic_time_to_grow(double rate_constant, double thickness) {
+    if (!(thickness >= 0.0)) throw InputError("thickness", "layer thickness must be non-negative");
+    if (!(rate_constant > 0.0)) throw InputError("temperature", "no growth (K = 0) at this temperature");
+    return (thickness / rate_constant) * (thickness / rate_constant);
+}
 
 double growth_time(double track_length, double contact_length, double sliding_speed) {
     if (!(contact_length >= 0.0)) throw std::invalid_argument("growth_time: negative contact length");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "tribosim/numerics/layer_growth.hpp"
 #include "tribosim/sdk.hpp"
 
 namespace {
@@ -32,15 +33,11 @@ public:
     }
 
     double thickness(double time, double temperature) const override {
-        if (!(time >= 0.0)) throw tribosim::InputError("time", "growth time must be non-negative");
-        return rate_constant(temperature) * std::sqrt(time);
+        return tribosim::numerics::parabolic_thickness(rate_constant(temperature), time);
     }
 
     double time_to_grow(double thickness, double temperature) const override {
-        if (!(thickness >= 0.0)) throw tribosim::InputError("thickness", "layer thickness must be non-negative");
-        const double k = rate_constant(temperature);
-        if (!(k > 0.0)) throw tribosim::InputError("temperature", "no growth (K underflows) at this temperature");
-        return (thickness / k) * (thickness / k);
+        return tribosim::numerics::parabolic_time_to_grow(rate_constant(temperature), thickness);
     }
 
 private:

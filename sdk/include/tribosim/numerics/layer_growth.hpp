@@ -23,6 +23,11 @@ enum class GrowthAllowance {
 // eq. 3-11. track_length > contact_length >= 0 and sliding_speed != 0, else std::invalid_argument.
 double growth_time(double track_length, double contact_length, double sliding_speed);
 
+// Parabolic growth X = K sqrt(t) and its inverse t = (X / K)^2, for a growth law that knows K(T):
+// InputError on a negative time or thickness, and on K = 0 (nothing grows, no time to invert).
+double parabolic_thickness(double rate_constant, double time);
+double parabolic_time_to_grow(double rate_constant, double thickness);
+
 // Closed forms for X = K sqrt(t) (rate_constant K in m/s^0.5).
 double regrowth_from_zero(double rate_constant, double growth_time);
 double regrowth_on_layer(double rate_constant, double growth_time, double layer_thickness);
