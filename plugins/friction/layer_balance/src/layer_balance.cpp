@@ -37,8 +37,9 @@ public:
                     0.3, Range{-1.0, 0.5, true})
             .number("layer_yield_stress", "Pa",
                     "von Mises yield stress of the layer without `layer_material` (0: not given)", 0.0, Range{0.0})
-            .number("balance_thickness", "m", "thickness h_balance of the chemically balanced layer (Table 3-1: 100 nm)",
-                    std::nullopt, Range{0.0, kInfinity, true})
+            .number("balance_thickness", "m",
+                    "thickness h_balance of the chemically balanced layer (Table 3-1: 100 nm)", std::nullopt,
+                    Range{0.0, kInfinity, true})
             .number("track_length", "m", "length of the wear track s_track (one revolution, 2 pi R_track)",
                     std::nullopt, Range{0.0, kInfinity, true})
             .number("apparent_contact_length", "m",
@@ -83,7 +84,8 @@ public:
             if (!(constant_.yield_stress > 0.0))
                 throw ParameterError("layer_yield_stress", "must be positive without a `layer_material` node");
             if (!(constant_.poisson_ratio < 0.5))
-                throw ParameterError("layer_poisson_ratio", "must be below 0.5 (an incompressible layer has no Lame lambda)");
+                throw ParameterError("layer_poisson_ratio",
+                                     "must be below 0.5 (an incompressible layer has no Lame lambda)");
         }
         balance_thickness_ = params.number("balance_thickness");
         track_length_ = params.number("track_length");
@@ -149,9 +151,9 @@ public:
         const Field& mask = checked(context.field("contact_mask"), "contact_mask");
         std::array<const Field*, 6> stress{};
         for (std::size_t c = 0; c < kStressNames.size(); ++c) stress[c] = &surface_layer(context, kStressNames[c]);
-        const Field* temperature =
-            context.has_field(temperature_field_) ? &checked(context.field(temperature_field_), temperature_field_)
-                                                  : nullptr;
+        const Field* temperature = context.has_field(temperature_field_)
+                                       ? &checked(context.field(temperature_field_), temperature_field_)
+                                       : nullptr;
 
         const double length = contact_length_ > 0.0 ? contact_length_ : mask_extent(mask);
         const double limit = strain_limit(length);
@@ -189,8 +191,6 @@ public:
         set_scalars(context, mean,
                     contact_cells > 0 ? static_cast<double>(switched_cells) / static_cast<double>(contact_cells) : 0.0,
                     max_indentation);
-        context.set_scalar("strain_limit", limit);
-        context.set_scalar("contact_length", length);
     }
 
 private:
@@ -226,8 +226,9 @@ private:
         const VolumeField& volume = context.volume(name);
         for (std::size_t k = 0; k < volume.depths.size() && k < volume.layers.size(); ++k)
             if (volume.depths[k] == 0.0) return checked(volume.layers[k], name);
-        throw InputError(name, "the stress node has no layer at depth 0 (stress.love: give `depths` starting at 0, "
-                               "or `surface_layer` true)");
+        throw InputError(name,
+                         "the stress node has no layer at depth 0 (stress.love: give `depths` starting at 0, "
+                         "or `surface_layer` true)");
     }
 
     const Field& checked(const Field& field, const std::string& name) const {
@@ -253,7 +254,10 @@ private:
         context.set_scalar("mean_friction", mean);
         context.set_scalar("switched_fraction", switched);
         context.set_scalar("max_layer_indentation", indentation);
-        if (last_length_ >= 0.0) context.set_scalar("growth_time", growth_time_);
+        if (last_length_ < 0.0) return;  // a from the mask, before the contact exists
+        context.set_scalar("strain_limit", last_limit_);
+        context.set_scalar("growth_time", growth_time_);
+        context.set_scalar("contact_length", last_length_);
     }
 
     const GrowthModel* growth_ = nullptr;

@@ -14,11 +14,11 @@ using namespace tribosim::testing;
 
 namespace {
 
-constexpr double kBath = 373.15;         // K, 100 degC
-constexpr double kRate = 3.644e-9;       // m/s^0.5, Table 4-2 at 100 degC
-constexpr double kTrack = 314.15e-3;     // m, Ch. 4.1 (100 mm track diameter)
-constexpr double kContact = 300e-6;      // m, Ch. 4.1 apparent contact length
-constexpr double kThickness = 100e-9;    // m, h_balance (Table 3-1)
+constexpr double kBath = 373.15;                                       // K, 100 degC
+constexpr double kRate = 3.644e-9;                                     // m/s^0.5, Table 4-2 at 100 degC
+constexpr double kTrack = 314.15e-3;                                   // m, Ch. 4.1 (100 mm track diameter)
+constexpr double kContact = 300e-6;                                    // m, Ch. 4.1 apparent contact length
+constexpr double kThickness = 100e-9;                                  // m, h_balance (Table 3-1)
 constexpr double kLayerE = 80e9, kLayerNu = 0.3, kLayerYield = 0.7e9;  // Table 3-1, Ch. 4.1
 const double kLayerShear = kLayerE / (2.0 * (1.0 + kLayerNu));
 
@@ -118,7 +118,13 @@ TEST_CASE("layer balance: the Ch. 4.1 strain limit (eqs 3-11, 3-16)", "[friction
 
     // Regrowth on the balanced layer instead: h - sqrt(h^2 - K^2 t_gr) (about 100x smaller).
     auto on_layer = configured(
-        scene, [] { auto v = constants(); v["growth_allowance"] = std::string("on_layer"); return v; }(), growth);
+        scene,
+        [] {
+            auto v = constants();
+            v["growth_allowance"] = std::string("on_layer");
+            return v;
+        }(),
+        growth);
     TestContext second = loaded(scene, Field::Zero(3, 1));
     on_layer->run(second);
     const double grown = kRate * kRate * t_gr;
@@ -127,7 +133,14 @@ TEST_CASE("layer balance: the Ch. 4.1 strain limit (eqs 3-11, 3-16)", "[friction
     CHECK(second.scalar("strain_limit") == Approx(2.08e-4).epsilon(2e-3));
 
     // An explicit bath temperature reaches the growth law.
-    auto hot = configured(scene, [] { auto v = constants(); v["bath_temperature"] = 423.15; return v; }(), growth);
+    auto hot = configured(
+        scene,
+        [] {
+            auto v = constants();
+            v["bath_temperature"] = 423.15;
+            return v;
+        }(),
+        growth);
     TestContext third = loaded(scene, Field::Zero(3, 1));
     hot->run(third);
     CHECK(growth.temperature_ == 423.15);
@@ -309,6 +322,8 @@ TEST_CASE("layer balance: mu_low before the contact and the stress exist; io of 
     CHECK(context.field("friction_coefficient").maxCoeff() == 0.1);
     CHECK(context.field("layer_plastic_strain_zz").abs().maxCoeff() == 0.0);
     CHECK(context.scalar("mean_friction") == 0.1);
+    // a given contact length: the strain limit is known before the contact runs
+    CHECK(context.scalar("strain_limit") == Approx(kRate * std::sqrt(kTrack - kContact) / kThickness));
 
     auto values = constants();
     values["mode"] = std::string("lagged");
