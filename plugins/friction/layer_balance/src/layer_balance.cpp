@@ -113,7 +113,11 @@ public:
             throw SceneError("materials." + bulk.name + ".youngs_modulus", "the layer's bulk needs a Young's modulus");
         temperature_field_ = "temperature." + body;
         bath_temperature_ = params.number("bath_temperature");
-        if (bath_temperature_ == 0.0) bath_temperature_ = scene.bodies[index].bulk_temperature;
+        bath_temperature_key_ = "bath_temperature";
+        if (bath_temperature_ == 0.0) {
+            bath_temperature_ = scene.bodies[index].bulk_temperature;
+            bath_temperature_key_ = "bodies." + body + ".bulk_temperature";
+        }
         if (!(bath_temperature_ > 0.0))
             throw ParameterError("bath_temperature", "the growth temperature must be positive (absolute, K)");
         sliding_speed_ = scene.sliding_speed();
@@ -207,6 +211,11 @@ private:
             allowance = numerics::growth_allowance(*growth_, allowance_, time, bath_temperature_, balance_thickness_);
         } catch (const std::invalid_argument& error) {
             throw ParameterError("growth", error.what());
+        } catch (const InputError& error) {
+            if (error.where() != "temperature") throw;
+            // the growth law refuses the growth temperature: name the key that set it
+            if (bath_temperature_key_ == "bath_temperature") throw ParameterError("bath_temperature", error.message());
+            throw SceneError(bath_temperature_key_, error.message());
         }
         last_length_ = length;
         last_limit_ = numerics::strain_allowance(allowance, balance_thickness_);
@@ -269,6 +278,7 @@ private:
     bool lagged_ = false;
     double balance_thickness_ = 0.0, track_length_ = 0.0, contact_length_ = 0.0;
     double bath_temperature_ = 0.0, sliding_speed_ = 0.0;
+    std::string bath_temperature_key_;  // where the growth temperature comes from, for messages
     double low_friction_ = 0.1, high_friction_ = 0.4, layer_friction_ = 0.1;
     std::string temperature_field_;
     Grid grid_;
