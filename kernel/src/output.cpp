@@ -19,11 +19,36 @@ namespace tribosim::kernel {
 
 namespace fs = std::filesystem;
 
-RunFolder::RunFolder(fs::path target, bool force) : target_(std::move(target)), force_(force) {
+namespace {
+
+// "DIR/", "." and "a/../b" name the folder they lead to: the folder's own name is needed for
+// the temporary sibling and the marker check.
+fs::path normalised_target(const fs::path& target) {
+    fs::path path = fs::absolute(target).lexically_normal();
+    if (path.filename().empty()) path = path.parent_path();
+    return path;
+}
+
+// Replacing is allowed only for a folder tribosim wrote (it holds the marker), never for any
+// other directory or file that happens to stand at --out.
+void check_replaceable(const fs::path& target) {
     std::error_code error;
-    if (fs::exists(target_, error) && !force_)
-        throw InputError(target_.string(), "the output folder exists; choose another --out or pass --force");
-    fs::path parent = fs::absolute(target_).parent_path();
+    if (fs::is_symlink(target, error) || !fs::is_directory(target, error) ||
+        !fs::is_regular_file(target / RunFolder::kMarker, error))
+        throw InputError(target.string(), std::string("exists and is not a tribosim run folder (no ") +
+                                              RunFolder::kMarker + "); --force replaces only run folders");
+}
+
+}  // namespace
+
+RunFolder::RunFolder(fs::path target, bool force) : target_(normalised_target(target)), force_(force) {
+    std::error_code error;
+    if (fs::exists(fs::symlink_status(target_, error))) {
+        if (!force_)
+            throw InputError(target_.string(), "the output folder exists; choose another --out or pass --force");
+        check_replaceable(target_);
+    }
+    fs::path parent = target_.parent_path();
     fs::create_directories(parent, error);
     if (error) throw InputError(parent.string(), "cannot create the output folder: " + error.message());
     std::random_device random;
@@ -31,6 +56,9 @@ RunFolder::RunFolder(fs::path target, bool force) : target_(std::move(target)), 
                            std::to_string(random() % 100000));
     fs::create_directories(temporary_, error);
     if (error) throw InputError(temporary_.string(), "cannot create the output folder: " + error.message());
+    std::ofstream marker(temporary_ / kMarker);
+    marker << "a tribosim run folder: tribosim run --force may replace it\n";
+    if (!marker) throw InputError(temporary_.string(), "cannot write to the output folder");
 }
 
 RunFolder::~RunFolder() {
@@ -43,10 +71,10 @@ RunFolder::~RunFolder() {
 void RunFolder::commit() {
     std::error_code error;
     fs::path old;
-    if (fs::exists(target_, error)) {
+    if (fs::exists(fs::symlink_status(target_, error))) {
         if (!force_) throw InputError(target_.string(), "the output folder appeared while running; not overwritten");
-        old = fs::absolute(target_).parent_path() /
-              ("." + target_.filename().string() + ".old-" + std::to_string(getpid()));
+        check_replaceable(target_);
+        old = target_.parent_path() / ("." + target_.filename().string() + ".old-" + std::to_string(getpid()));
         fs::rename(target_, old);
     }
     fs::rename(temporary_, target_);

@@ -12,7 +12,11 @@ namespace tribosim::kernel {
 
 class RunFolder {
 public:
-    // Throws InputError if `target` exists and `force` is false.
+    // The file that marks a folder as a tribosim run folder; --force replaces only such folders.
+    static constexpr const char* kMarker = ".tribosim-run";
+
+    // Throws InputError if `target` exists and `force` is false, or exists and is not a run
+    // folder (no marker) even with `force`.
     RunFolder(std::filesystem::path target, bool force);
     ~RunFolder();
     RunFolder(const RunFolder&) = delete;

@@ -5,6 +5,7 @@
 // answers --help; `tribosim plugins` describes a plugin's schema and io. (docs/workflows.md)
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,11 @@ std::string workflow(const std::string& name) {
 
 json read_json(const std::string& path) {
     return json::parse(read_file(path));
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
 }
 
 // Reads a little-endian float64 .npy written by tribosim: returns (shape, values).
@@ -135,6 +141,39 @@ TEST_CASE("an increment run writes a complete run folder") {
             kPlugins);
         CHECK(forced.exit_code == 0);
         CHECK(read_json(out + "/summary.json")["scalars"]["contact.load"].get<double>() == Approx(50.0));
+    }
+}
+
+TEST_CASE("--force replaces only a tribosim run folder; --out takes trailing slashes and dot paths") {
+    const std::string root = fresh_directory("force_marker");
+    const std::string run = "run " + workflow("base.json") + " --quiet --set parameters.load=50";
+
+    SECTION("a directory tribosim did not write is never replaced, not even with --force") {
+        const std::string other = root + "/not_a_run";
+        fs::create_directories(other);
+        write_text_file(other + "/keep.txt", "data of somebody else");
+        CliResult forced = run_tribosim(run + " --force --out " + shell_quote(other), kPlugins);
+        CHECK(forced.exit_code == 2);
+        CHECK_THAT(forced.output, Catch::Contains("not a tribosim run folder"));
+        CHECK(read_file(other + "/keep.txt") == "data of somebody else");
+    }
+    SECTION("a trailing slash names the folder; the run folder carries the marker and --force replaces it") {
+        const std::string out = root + "/with_slash";
+        CliResult first = run_tribosim(run + " --out " + shell_quote(out + "/"), kPlugins);
+        INFO(first.output);
+        REQUIRE(first.exit_code == 0);
+        CHECK(fs::exists(out + "/summary.json"));
+        CHECK(fs::exists(out + "/.tribosim-run"));
+        CliResult again = run_tribosim(run + " --force --out " + shell_quote(out + "/"), kPlugins);
+        CHECK(again.exit_code == 0);
+        CHECK(fs::exists(out + "/summary.json"));
+    }
+    SECTION("a path through '..' and '.' names the folder it leads to") {
+        const std::string out = root + "/sub/../dotted/.";
+        CliResult result = run_tribosim(run + " --out " + shell_quote(out), kPlugins);
+        INFO(result.output);
+        REQUIRE(result.exit_code == 0);
+        CHECK(fs::exists(root + "/dotted/summary.json"));
     }
 }
 
