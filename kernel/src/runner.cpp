@@ -271,7 +271,7 @@ private:
         throw RunStop(RunStatus::not_converged,
                       "coupled group [" + joined(step.nodes) + "] did not reach a fixed point in " +
                           std::to_string(group.max_iterations) + " iterations (relative change of '" + group.monitor +
-                          "' " + std::to_string(change) + " > tolerance " + std::to_string(group.tolerance) + ")");
+                          "' " + format_number(change) + " > tolerance " + format_number(group.tolerance) + ")");
     }
 
     // series: the loop columns first, then every scalar seen in any row (missing ones NaN).

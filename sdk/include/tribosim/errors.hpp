@@ -1,9 +1,18 @@
 #pragma once
 // One error family for user errors. Internal invariants use assert/std::logic_error.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace tribosim {
+
+// A number for a message: `digits` significant digits, exponent when needed (a tolerance of
+// 1e-8 reads "1e-08", not "0.000000" as std::to_string gives).
+inline std::string format_number(double value, int digits = 4) {
+    char buffer[40];
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    return buffer;
+}
 
 // Bad input: workflow key, parameter value, surface file. `where` is a JSON path
 // ("nodes.wear.params.coefficient") or a file location ("surface.txt:12").

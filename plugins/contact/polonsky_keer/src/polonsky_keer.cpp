@@ -183,8 +183,8 @@ public:
         context.report_convergence(result.iterations, result.residual, result.converged);
         if (!result.converged)
             throw ConvergenceError("contact.polonsky_keer did not reach tolerance " +
-                                       std::to_string(settings.tolerance) + " in " + std::to_string(result.iterations) +
-                                       " iterations (residual " + std::to_string(result.residual) + ")",
+                                       format_number(settings.tolerance) + " in " + std::to_string(result.iterations) +
+                                       " iterations (residual " + format_number(result.residual) + ")",
                                    result.iterations, result.residual);
     }
 

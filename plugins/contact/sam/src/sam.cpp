@@ -168,12 +168,6 @@ private:
     Field separation_, pressure_, shear_output_;
 };
 
-std::string format(double value) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.4g", value);
-    return buffer;
-}
-
 void SamContact::ensure_solver() {
     if (solver_) return;
     std::function<double(double)> profile;
@@ -240,7 +234,8 @@ void SamContact::run(NodeContext& context) {
     const numerics::SamResult result = solver_->solve(separation_, start_load_, load, settings, state_, pressure_);
 
     if (!result.converged && result.strain_limit_exceeded && !allow_beyond_validity_) {
-        const std::string message = "equivalent plastic strain exceeds the validity limit " + format(validity_limit_) +
+        const std::string message = "equivalent plastic strain exceeds the validity limit " +
+                                    format_number(validity_limit_) +
                                     " of the semi-analytical method (small-strain eigenstrains; thesis sec. 3.1)";
         context.report_convergence(result.plastic_iterations, result.max_equivalent_plastic_strain, false);
         throw ConvergenceError("contact.sam: " + message + "; set allow_beyond_validity to continue",
@@ -252,14 +247,14 @@ void SamContact::run(NodeContext& context) {
                                 : result.failure.find("settle") != std::string::npos     ? result.contact_change
                                                                                          : result.contact.residual;
         context.report_convergence(result.plastic_iterations, residual, false);
-        throw ConvergenceError("contact.sam: " + result.failure + " (residual " + format(residual) + ", " +
+        throw ConvergenceError("contact.sam: " + result.failure + " (residual " + format_number(residual) + ", " +
                                    std::to_string(result.plastic_iterations) + " plastic iterations, " +
                                    std::to_string(result.contact_iterations) + " contact solves)",
                                result.plastic_iterations, residual);
     }
     if (result.max_equivalent_plastic_strain > validity_limit_) {
-        const std::string message = "equivalent plastic strain " + format(result.max_equivalent_plastic_strain) +
-                                    " exceeds the validity limit " + format(validity_limit_) +
+        const std::string message = "equivalent plastic strain " + format_number(result.max_equivalent_plastic_strain) +
+                                    " exceeds the validity limit " + format_number(validity_limit_) +
                                     " of the semi-analytical method (small-strain eigenstrains; thesis sec. 3.1)";
         if (!allow_beyond_validity_) {
             context.report_convergence(result.plastic_iterations, result.max_equivalent_plastic_strain, false);
@@ -272,7 +267,7 @@ void SamContact::run(NodeContext& context) {
         context.warn("the plastic zone reaches the deepest layer: increase max_depth (the strains below are missing)");
     if (result.zone_at_edge) context.warn("the plastic zone reaches the grid edge: enlarge the grid");
     if (!result.plastic)
-        context.debug("elastic: max von Mises / yield stress = " + format(solver_->elastic_yield_ratio()) +
+        context.debug("elastic: max von Mises / yield stress = " + format_number(solver_->elastic_yield_ratio()) +
                       " <= 1 + tolerance, no plasticity loop");
     last_load_ = load;
     write_outputs(context, result);
