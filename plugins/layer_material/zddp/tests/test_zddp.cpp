@@ -93,7 +93,7 @@ TEST_CASE("layer_material.zddp: softening is off unless given; table softening i
     CHECK(where_of([] { layer({{"softening", std::string("table")}}); }) == "softening_temperatures");
 }
 
-TEST_CASE("layer_material.zddp: arctan softening is 1 at the reference temperature; the placeholder of the notes") {
+TEST_CASE("layer_material.zddp: arctan softening is 1 at the reference temperature; example values for l.2882") {
     // T_t = 80 C, w = 10 K, C_inf = 0: C(80 C) = (pi/2) / (pi/2 + atan(5.6)) = 0.530
     const auto l = layer({{"softening", std::string("arctan")},
                           {"youngs_softening_transition", 473.15},
