@@ -137,7 +137,7 @@ Material read_material(const std::string& name, const json& value, Diagnostics& 
     material.name = name;
     if (!checker.ok()) return material;
     const double inf = std::numeric_limits<double>::infinity();
-    material.youngs_modulus = checker.number("youngs_modulus", true, "Pa", 1e5, 1e13).value_or(0.0);
+    material.youngs_modulus = checker.number("youngs_modulus", true, "Pa", 1e5, 1e16).value_or(0.0);
     material.poisson_ratio = checker.number("poisson_ratio", true, "1", -0.999, 0.5).value_or(0.0);
     material.hardness = checker.number("hardness", false, "Pa", 0.0, 1e12).value_or(0.0);
     material.yield_stress = checker.number("yield_stress", false, "Pa", 0.0, 1e12).value_or(0.0);

@@ -373,6 +373,25 @@ SamResult SamSolver::solve(const Field& separation, double previous_load, double
     return result;
 }
 
+void SamSolver::surface_stress(const Field& pressure, const SamSettings& settings, std::array<Field, 6>& stress) {
+    if (!surface_love_)
+        surface_love_ = std::make_unique<SubsurfaceStress>(grid_, std::vector<double>{0.0, depth(0)}, poisson_ratio_);
+    const bool with_shear = settings.friction != 0.0 || settings.friction_field != nullptr;
+    if (settings.friction_field)
+        shear_ = settings.traction_sign * (*settings.friction_field) * pressure;
+    else if (with_shear)
+        shear_ = (settings.traction_sign * settings.friction) * pressure;
+    surface_love_->compute_layer(0, pressure, with_shear ? &shear_ : nullptr, surface_elastic_);
+    // residual stress at the top-layer centre = terms (1) + (2) + Boussinesq(p_s) of the last
+    // evaluation, which the converged loops make with the final state
+    surface_love_->compute_layer(1, surface_pressure_, nullptr, top_layer_boussinesq_);
+    for (int c = 0; c < 6; ++c) stress[static_cast<std::size_t>(c)] = surface_elastic_[static_cast<std::size_t>(c)];
+    for (const StressComponent in_plane : {StressComponent::xx, StressComponent::yy, StressComponent::xy}) {
+        const auto c = static_cast<std::size_t>(in_plane);
+        stress[c] += residual_stress_[c][0] + top_layer_boussinesq_[c];
+    }
+}
+
 std::size_t SamSolver::memory_bytes() const {
     const std::size_t cells = grid_.size() * static_cast<std::size_t>(layers_);
     // state (7), residual (6), Love (6), total stress (6), von Mises (1) per cell; Love kernel

@@ -19,6 +19,8 @@ namespace {
 
 inline const char* const kPlasticStrainNames[6] = {"plastic_strain.xx", "plastic_strain.yy", "plastic_strain.zz",
                                                    "plastic_strain.xy", "plastic_strain.xz", "plastic_strain.yz"};
+inline const char* const kStressNames[6] = {"stress.xx", "stress.yy", "stress.zz",
+                                            "stress.xy", "stress.xz", "stress.yz"};
 
 class SamContact final : public ContactModel {
 public:
@@ -118,16 +120,16 @@ public:
         traction_direction_ = direction;
         settings_.traction_sign = plastic_body_ == 1 ? direction : -direction;
         scene_ = scene;
+        worn_fields_.clear();
+        for (const auto& b : scene.bodies)
+            for (const char* prefix : {"wear_depth.", "adhesive_wear_depth."}) worn_fields_.push_back(prefix + b.name);
         solver_.reset();
         start_increment_ = -1;
     }
 
     NodeIo io() const override {
         std::vector<std::string> optional_reads;
-        for (const auto& b : scene_.bodies) {
-            optional_reads.push_back("height." + b.name);
-            optional_reads.push_back("wear_depth." + b.name);
-        }
+        for (const auto& b : scene_.bodies) optional_reads.push_back("height." + b.name);
         optional_reads.push_back("friction_coefficient");
         std::vector<std::string> writes{"pressure",
                                         "gap",
@@ -138,7 +140,10 @@ public:
                                         "equivalent_plastic_strain",
                                         "von_mises"};
         writes.insert(writes.end(), std::begin(kPlasticStrainNames), std::end(kPlasticStrainNames));
-        return {.optional_reads = optional_reads, .writes = writes};
+        writes.insert(writes.end(), std::begin(kStressNames), std::end(kStressNames));
+        // wear is read from the previous increment, so a wear law reading this node's plastic
+        // strain and writing the wear depth forms no cycle (running-in, Papers E and F)
+        return {.optional_reads = optional_reads, .lagged_reads = worn_fields_, .writes = writes};
     }
 
     void run(NodeContext& context) override;
@@ -149,6 +154,9 @@ public:
 private:
     void ensure_solver();
     void load_start_state(NodeContext& context);
+    // zero the plastic strain of the cuboids whose centre lies above the worn surface of the
+    // plastic body; returns the number of cuboids cleared
+    long remove_worn_material(const NodeContext& context);
     void write_outputs(NodeContext& context, const numerics::SamResult& result);
 
     Scene scene_;
@@ -164,8 +172,11 @@ private:
     std::unique_ptr<numerics::SamSolver> solver_;
     numerics::PlasticState start_state_, state_;
     int start_increment_ = -1;
+    long removed_cuboids_ = 0;
+    std::vector<std::string> worn_fields_;  // wear_depth.<body>, adhesive_wear_depth.<body> for both bodies
     double start_load_ = 0.0, last_load_ = 0.0;
-    Field separation_, pressure_, shear_output_;
+    Field separation_, pressure_, shear_output_, worn_depth_;
+    std::array<Field, 6> surface_stress_;
 };
 
 void SamContact::ensure_solver() {
@@ -200,10 +211,42 @@ void SamContact::load_start_state(NodeContext& context) {
     };
     bool complete = matches("equivalent_plastic_strain");
     for (const char* name : kPlasticStrainNames) complete = complete && matches(name);
+    removed_cuboids_ = 0;
     if (!complete) return;
     for (int c = 0; c < 6; ++c)
         start_state_.plastic_strain[static_cast<std::size_t>(c)] = context.volume(kPlasticStrainNames[c]).layers;
     start_state_.equivalent_plastic_strain = context.volume("equivalent_plastic_strain").layers;
+    removed_cuboids_ = remove_worn_material(context);
+}
+
+long SamContact::remove_worn_material(const NodeContext& context) {
+    const Grid& grid = scene_.grid;
+    const std::string& body = scene_.bodies[static_cast<std::size_t>(plastic_body_)].name;
+    worn_depth_ = grid.zeros();
+    bool worn = false;
+    for (const std::string& name : {"wear_depth." + body, "adhesive_wear_depth." + body})
+        if (context.has_field(name)) {
+            const Field& depth = context.field(name);
+            if (depth.rows() != grid.nx || depth.cols() != grid.ny || !depth.allFinite())
+                throw InputError(name, "must be a finite nx-by-ny field");
+            worn_depth_ += depth;
+            worn = true;
+        }
+    if (!worn) return 0;
+    long removed = 0;
+    for (int k = 0; k < settings_.layers; ++k) {
+        const double centre = solver_->depth(k);
+        Field& equivalent = start_state_.equivalent_plastic_strain[static_cast<std::size_t>(k)];
+        for (int i = 0; i < grid.nx; ++i)
+            for (int j = 0; j < grid.ny; ++j) {
+                if (!(worn_depth_(i, j) > centre)) continue;
+                // the material is gone: its eigenstrain and its hardening with it
+                if (equivalent(i, j) != 0.0) ++removed;
+                equivalent(i, j) = 0.0;
+                for (auto& component : start_state_.plastic_strain) component[static_cast<std::size_t>(k)](i, j) = 0.0;
+            }
+    }
+    return removed;
 }
 
 void SamContact::run(NodeContext& context) {
@@ -219,7 +262,8 @@ void SamContact::run(NodeContext& context) {
             heights += context.field("height." + body.name);
             any_height = true;
         }
-        if (context.has_field("wear_depth." + body.name)) heights -= context.field("wear_depth." + body.name);
+        for (const char* prefix : {"wear_depth.", "adhesive_wear_depth."})
+            if (context.has_field(prefix + body.name)) heights -= context.field(prefix + body.name);
     }
     if (!any_height) throw InputError("nodes", "contact.sam needs a surface (height.<body>) for at least one body");
     separation_ = heights.maxCoeff() - heights;
@@ -266,6 +310,9 @@ void SamContact::run(NodeContext& context) {
     if (result.zone_at_bottom)
         context.warn("the plastic zone reaches the deepest layer: increase max_depth (the strains below are missing)");
     if (result.zone_at_edge) context.warn("the plastic zone reaches the grid edge: enlarge the grid");
+    if (worn_depth_.size() > 0 && worn_depth_.maxCoeff() >= solver_->depth(settings_.layers - 1))
+        context.warn("the wear depth " + format_number(worn_depth_.maxCoeff()) + " m reaches below the plastic zone (" +
+                     format_number(settings_.max_depth) + " m deep): increase max_depth");
     if (!result.plastic)
         context.debug("elastic: max von Mises / yield stress = " + format_number(solver_->elastic_yield_ratio()) +
                       " <= 1 + tolerance, no plasticity loop");
@@ -301,6 +348,18 @@ void SamContact::write_outputs(NodeContext& context, const numerics::SamResult& 
     for (int c = 0; c < 6; ++c) volume(kPlasticStrainNames[c], state_.plastic_strain[static_cast<std::size_t>(c)]);
     volume("equivalent_plastic_strain", state_.equivalent_plastic_strain);
     volume("von_mises", solver_->von_mises());
+    bool stress_wanted = false;
+    for (const char* name : kStressNames) stress_wanted = stress_wanted || context.wanted(name);
+    if (stress_wanted) {  // the surface stress for a layer model, only when something reads it
+        numerics::SamSettings settings = settings_;
+        settings.friction_field = friction;
+        solver_->surface_stress(pressure_, settings, surface_stress_);
+        for (int c = 0; c < 6; ++c) {
+            VolumeField& out = context.volume_output(kStressNames[c]);
+            out.depths = {0.0};
+            out.layers.assign(1, surface_stress_[static_cast<std::size_t>(c)]);
+        }
+    }
 
     const long points = result.contact.contact_points;
     const double area = static_cast<double>(points) * grid.cell_area();
@@ -322,6 +381,7 @@ void SamContact::write_outputs(NodeContext& context, const numerics::SamResult& 
     double max_von_mises = 0.0;
     for (const auto& layer : solver_->von_mises()) max_von_mises = std::max(max_von_mises, layer.maxCoeff());
     context.set_scalar("max_von_mises", max_von_mises);
+    context.set_scalar("removed_cuboids", static_cast<double>(removed_cuboids_));
 }
 
 }  // namespace

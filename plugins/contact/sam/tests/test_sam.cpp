@@ -5,6 +5,8 @@
 // studies: workflows/validation/sam_sphere.json and `tribosim bench sam`.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -298,5 +300,197 @@ TEST_CASE("contact.sam: beyond the validity limit and non-convergence are report
             CHECK(std::string(error.what()).find("plasticity loop") != std::string::npos);
         }
         CHECK_FALSE(setup->context.converged);
+    }
+}
+
+namespace {
+
+// relative max-norm difference of two volume fields
+double volume_difference(const VolumeField& a, const VolumeField& b) {
+    double difference = 0.0, scale = 0.0;
+    for (int k = 0; k < a.nz(); ++k) {
+        difference = std::max(difference, (a.layers[k] - b.layers[k]).abs().maxCoeff());
+        scale = std::max(scale, a.layers[k].abs().maxCoeff());
+    }
+    return scale > 0.0 ? difference / scale : difference;
+}
+
+void run_increment(Setup& setup, int increment, double load) {
+    setup.context.increment_value = increment;
+    setup.context.load_value = load;
+    setup.node->run(setup.context);
+}
+
+}  // namespace
+
+TEST_CASE("contact.sam: wear is read from the previous increment, no graph cycle with a wear law") {
+    auto setup = make_setup(1.0, {});
+    const NodeIo io = setup->node->io();
+    for (const char* name :
+         {"wear_depth.upper", "wear_depth.lower", "adhesive_wear_depth.upper", "adhesive_wear_depth.lower"}) {
+        INFO(name);
+        CHECK(std::find(io.lagged_reads.begin(), io.lagged_reads.end(), name) != io.lagged_reads.end());
+        CHECK(std::find(io.optional_reads.begin(), io.optional_reads.end(), name) == io.optional_reads.end());
+        CHECK(std::find(io.reads.begin(), io.reads.end(), name) == io.reads.end());
+    }
+    for (const char* name : {"stress.xx", "stress.zz", "stress.xz", "equivalent_plastic_strain"})
+        CHECK(std::find(io.writes.begin(), io.writes.end(), name) != io.writes.end());
+}
+
+TEST_CASE("contact.sam: a load cycle below the shakedown limit repeats the first loading (sphere)") {
+    // up to 3 F_c, down to zero, up again: the second loading is elastic (Johnson 1985 ch. 9:
+    // a sphere shakes down below about 2 x the first-yield pressure p0), so pressure and plastic
+    // strain equal those of the first loading, and a permanent dent stays after unloading
+    const Case hertz;
+    const double peak = 3.0 * hertz.first_yield_load;
+    auto setup = make_setup(peak, {});
+    run_increment(*setup, 0, 0.5 * peak);
+    run_increment(*setup, 1, peak);
+    const auto& c = setup->context;
+    const Field first_pressure = c.field("pressure");
+    const VolumeField first_strain = c.volume("equivalent_plastic_strain");
+    const VolumeField first_strain_xz = c.volume("plastic_strain.xz");
+    const Field first_dent = c.field("plastic_displacement");
+    REQUIRE(c.scalar("max_equivalent_plastic_strain") > 0.0);
+
+    run_increment(*setup, 2, 0.5 * peak);
+    run_increment(*setup, 3, 0.0);
+    CHECK(c.converged);
+    CHECK(c.scalar("load") == Approx(0.0).margin(1e-12));
+    CHECK(c.field("pressure").maxCoeff() == 0.0);
+    // unloading is elastic: no new plastic strain, the dent is the one at the peak
+    CHECK(volume_difference(c.volume("equivalent_plastic_strain"), first_strain) < 1e-3);
+    const Field& dent = c.field("plastic_displacement");
+    CHECK(dent.maxCoeff() > 0.0);
+    CHECK(dent.maxCoeff() == Approx(first_dent.maxCoeff()).epsilon(1e-3));
+    CHECK(dent(12, 12) == Approx(dent.maxCoeff()).epsilon(0.05));  // deepest at the centre
+    // the unloaded surfaces touch where separation + dent is smallest; the gap is the rest
+    const Field& height = c.field("height.upper");
+    const Field separated = (height.maxCoeff() - height) + dent;
+    CHECK((c.field("gap") - (separated - separated.minCoeff())).abs().maxCoeff() < 1e-15);
+
+    run_increment(*setup, 4, 0.5 * peak);
+    run_increment(*setup, 5, peak);
+    CHECK(c.converged);
+    const double peak_pressure = first_pressure.maxCoeff();
+    CHECK((c.field("pressure") - first_pressure).abs().maxCoeff() < 1e-3 * peak_pressure);
+    CHECK(volume_difference(c.volume("equivalent_plastic_strain"), first_strain) < 1e-3);
+    CHECK(volume_difference(c.volume("plastic_strain.xz"), first_strain_xz) < 1e-3);
+    CHECK(c.scalar("plastic_iterations") == 0);  // the reloading stays inside the yield surface
+}
+
+TEST_CASE("contact.sam: worn material loses its eigenstrain, the rest keeps it") {
+    const Case hertz;
+    const double peak = 6.0 * hertz.first_yield_load;
+    auto setup = make_setup(peak, {});
+    auto& c = setup->context;
+    run_increment(*setup, 0, peak);
+    const VolumeField before = c.volume("equivalent_plastic_strain");
+    const double dz = before.depths[1] - before.depths[0];
+    // wear of the plastic (second) body, 2.5 layers deep over the centre, 0.2 layers elsewhere
+    Field wear = Field::Constant(24, 24, 0.2 * dz);
+    wear.block(8, 8, 8, 8).setConstant(2.5 * dz);
+    c.fields["wear_depth.lower"] = wear;
+    long expected = 0;
+    for (int k = 0; k < 3; ++k) expected += (before.layers[k].block(8, 8, 8, 8) > 0.0).count();
+    REQUIRE(expected > 0);
+    run_increment(*setup, 1, 0.0);  // unloading: no new plastic strain, only the removal
+    CHECK(c.converged);
+    CHECK(c.scalar("removed_cuboids") == static_cast<double>(expected));
+    const VolumeField& after = c.volume("equivalent_plastic_strain");
+    for (int k = 0; k < after.nz(); ++k)
+        for (int i = 0; i < 24; ++i)
+            for (int j = 0; j < 24; ++j) {
+                const bool worn = after.depths[k] < wear(i, j);
+                INFO("layer " << k << " cell " << i << ", " << j);
+                if (worn) {
+                    REQUIRE(after.layers[k](i, j) == 0.0);
+                    REQUIRE(c.volume("plastic_strain.xx").layers[k](i, j) == 0.0);
+                    REQUIRE(c.volume("plastic_strain.xz").layers[k](i, j) == 0.0);
+                } else {
+                    REQUIRE(after.layers[k](i, j) == Approx(before.layers[k](i, j)).margin(1e-12));
+                }
+            }
+    // the removal is applied once: a further increment at zero load changes nothing
+    run_increment(*setup, 2, 0.0);
+    CHECK(c.scalar("removed_cuboids") == 0.0);
+    // a wear depth below the plastic zone is warned about, never NaN
+    c.fields["wear_depth.lower"] = Field::Constant(24, 24, 2.0 * before.depths.back());
+    run_increment(*setup, 3, 0.0);
+    CHECK(c.field("plastic_displacement").allFinite());
+    CHECK(max_over(c.volume("equivalent_plastic_strain")) == 0.0);
+    bool warned = false;
+    for (const auto& w : c.warnings) warned = warned || w.find("below the plastic zone") != std::string::npos;
+    CHECK(warned);
+}
+
+TEST_CASE("contact.sam: the wear depth lowers the surface it presses, read as the previous increment's") {
+    const Case hertz;
+    const double load = 0.8 * hertz.first_yield_load;  // elastic: the wear acts through the geometry only
+    auto setup = make_setup(load, {});
+    auto& c = setup->context;
+    run_increment(*setup, 0, load);
+    // a flat worn into the sphere's top, as adhesive wear of the first body
+    const double a = hertz.contact_radius(load);
+    Field worn(24, 24);
+    for (int i = 0; i < 24; ++i)
+        for (int j = 0; j < 24; ++j) {
+            const double r2 = std::pow(c.scene().grid.x(i), 2) + std::pow(c.scene().grid.y(j), 2);
+            worn(i, j) = std::max(0.0, (0.5 * a * a - r2) / (2.0 * radius));
+        }
+    c.fields["adhesive_wear_depth.upper"] = worn;
+    run_increment(*setup, 1, load);
+    CHECK(c.scalar("load") == Approx(load).epsilon(1e-8));
+    // the same as a fresh contact of the worn shape
+    auto reference = make_setup(load, {});
+    reference->context.fields["height.upper"] -= worn;
+    run_increment(*reference, 0, load);
+    const Field& p = c.field("pressure");
+    CHECK((p - reference->context.field("pressure")).abs().maxCoeff() < 1e-6 * p.maxCoeff());
+    CHECK(p(12, 12) < 0.9 * reference->context.field("pressure").maxCoeff());  // the flat top's edge carries more
+}
+
+TEST_CASE("contact.sam: the surface stress is the Love stress at z = 0 plus the top layer's residual") {
+    const Case hertz;
+    const double mu = 0.3;
+    // elastic: exactly the Love surface stress of the pressure and traction (stress.love at depth 0)
+    {
+        const double load = 0.5 * hertz.first_yield_load;
+        auto setup = make_setup(load, {{"friction", mu}});
+        auto& c = setup->context;
+        run_increment(*setup, 0, load);
+        REQUIRE(c.scalar("plastic_iterations") == 0);
+        const Grid& grid = c.scene().grid;
+        numerics::SubsurfaceStress love(grid, {0.0}, nu);
+        const Field& p = c.field("pressure");
+        const Field q = c.field("shear_traction");
+        std::array<VolumeField, 6> reference;
+        love.compute(p, &q, reference);
+        const char* names[6] = {"stress.xx", "stress.yy", "stress.zz", "stress.xy", "stress.xz", "stress.yz"};
+        const double p_max = p.maxCoeff();
+        for (int comp = 0; comp < 6; ++comp) {
+            INFO(names[comp]);
+            const VolumeField& s = c.volume(names[comp]);
+            REQUIRE(s.depths == std::vector<double>{0.0});
+            CHECK((s.layers[0] - reference[comp].layers[0]).abs().maxCoeff() < 1e-9 * p_max);
+        }
+        CHECK((c.volume("stress.zz").layers[0] + p).abs().maxCoeff() < 1e-6 * p_max);  // sigma_zz = -p
+    }
+    // after plastic loading and unloading: no normal or shear traction on the free surface,
+    // an in-plane residual stress that is symmetric about the sphere's axis
+    {
+        const double peak = 4.0 * hertz.first_yield_load;
+        auto setup = make_setup(peak, {});
+        auto& c = setup->context;
+        run_increment(*setup, 0, peak);
+        run_increment(*setup, 1, 0.0);
+        const Field& xx = c.volume("stress.xx").layers[0];
+        const Field& yy = c.volume("stress.yy").layers[0];
+        CHECK(c.volume("stress.zz").layers[0].abs().maxCoeff() == 0.0);
+        CHECK(c.volume("stress.xz").layers[0].abs().maxCoeff() == 0.0);
+        CHECK(xx.abs().maxCoeff() > 1e6);  // Pa: a residual stress is left
+        CHECK(xx.allFinite());
+        CHECK((xx - yy.transpose()).abs().maxCoeff() < 1e-6 * xx.abs().maxCoeff());  // x <-> y symmetry
+        CHECK((xx - xx.colwise().reverse()).abs().maxCoeff() < 1e-6 * xx.abs().maxCoeff());
     }
 }

@@ -135,16 +135,19 @@ public:
         inputs.insert(inputs.begin(), {"pressure", "contact_mask"});
         if (lagged_) {
             inputs.push_back(temperature_field_);
-            return {.lagged_reads = inputs, .writes = {"friction_coefficient", "layer_plastic_strain_zz"}};
+            return {.lagged_reads = inputs,
+                    .writes = {"friction_coefficient", "layer_plastic_strain_zz", "layer_failed"}};
         }
         return {.reads = inputs,
                 .optional_reads = {temperature_field_},
-                .writes = {"friction_coefficient", "layer_plastic_strain_zz"}};
+                .writes = {"friction_coefficient", "layer_plastic_strain_zz", "layer_failed"}};
     }
 
     void run(NodeContext& context) override {
         Field& friction = context.output("friction_coefficient");
         Field& strain = context.output("layer_plastic_strain_zz");
+        Field& failed = context.output("layer_failed");
+        failed.setZero();
         if (!inputs_present(context)) {  // first pass of a group, or the first lagged increment
             friction.setConstant(low_friction_);
             strain.setZero();
@@ -181,6 +184,7 @@ public:
                 strain(c) = state.plastic_strain_zz;
                 const bool switched = !(std::abs(state.plastic_strain_zz) < limit);  // eq. 3-17
                 friction(c) = switched ? high_friction_ : low_friction_;
+                failed(c) = switched ? 1.0 : 0.0;
                 ++contact_cells;
                 if (switched) ++switched_cells;
                 weighted += friction(c) * p;

@@ -187,6 +187,10 @@ TEST_CASE("layer balance: mu_low below yield and within the limit, mu_high beyon
     CHECK(mu(2) == 0.1);
     CHECK(mu(3) == 0.1);
     CHECK(mu(4) == 0.4);
+    // the worn-through cells, for a running-in wear law
+    const Field& failed = context.field("layer_failed");
+    for (int i = 0; i < 4; ++i) CHECK(failed(i) == 0.0);
+    CHECK(failed(4) == 1.0);
     const double mean = (0.1 * (0.6e9 + 0.7e9 * (1.0 + 1e-9) + 1.5e9) + 0.4 * 3.0e9) / pressure.sum();
     CHECK(context.scalar("mean_friction") == Approx(mean).epsilon(1e-14));
     CHECK(context.scalar("switched_fraction") == Approx(0.25).epsilon(1e-15));  // 1 of 4 contact cells
@@ -315,12 +319,13 @@ TEST_CASE("layer balance: mu_low before the contact and the stress exist; io of 
     CHECK(std::count(io.reads.begin(), io.reads.end(), "pressure") == 1);
     CHECK(std::count(io.reads.begin(), io.reads.end(), "stress.yz") == 1);
     CHECK(io.lagged_reads.empty());
-    CHECK(io.writes == std::vector<std::string>{"friction_coefficient", "layer_plastic_strain_zz"});
+    CHECK(io.writes == std::vector<std::string>{"friction_coefficient", "layer_plastic_strain_zz", "layer_failed"});
     TestContext context(scene);
     law->run(context);
     CHECK(context.field("friction_coefficient").minCoeff() == 0.1);
     CHECK(context.field("friction_coefficient").maxCoeff() == 0.1);
     CHECK(context.field("layer_plastic_strain_zz").abs().maxCoeff() == 0.0);
+    CHECK(context.field("layer_failed").abs().maxCoeff() == 0.0);
     CHECK(context.scalar("mean_friction") == 0.1);
     // a given contact length: the strain limit is known before the contact runs
     CHECK(context.scalar("strain_limit") == Approx(kRate * std::sqrt(kTrack - kContact) / kThickness));

@@ -18,6 +18,7 @@
 // micro-strain), optionally scaled by a depth profile: sigma_y(z, e) = Y(z) (C + alpha e)^n / C^n.
 // n = 0 gives perfect plasticity at sigma_y = B.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,12 @@ public:
     const Field& elastic_displacement() const { return elastic_displacement_; }
     const std::vector<Field>& von_mises() const { return von_mises_; }    // [layer], Pa
     const std::array<VolumeField, 6>& stress() const { return stress_; }  // total stress, Pa
+    // Stress tensor at the surface (z = 0) after the last solve (xx, yy, zz, xy, xz, yz; Pa): the
+    // Love stress of the contact pressure and traction at z = 0 plus the in-plane residual stress
+    // (xx, yy, xy) of the top cuboid layer, taken as uniform over it as the SAM discretisation does;
+    // the residual sigma_zz, sigma_xz, sigma_yz vanish on the free surface. `pressure` is the
+    // solved pressure, `settings` give the traction as in the solve.
+    void surface_stress(const Field& pressure, const SamSettings& settings, std::array<Field, 6>& stress);
     // Largest elastic von Mises stress / yield stress of the last contact solve before plasticity.
     double elastic_yield_ratio() const { return elastic_yield_ratio_; }
     std::size_t memory_bytes() const;
@@ -147,6 +154,8 @@ private:
     PolonskyKeerSolver contact_;
     EigenstrainHalfSpace eigenstrain_;
     SubsurfaceStress love_;
+    std::unique_ptr<SubsurfaceStress> surface_love_;  // depths 0 and the top layer centre, made on first use
+    std::array<Field, 6> surface_elastic_, top_layer_boussinesq_;
     // work fields
     TensorLayers residual_stress_;  // terms (1) + (2)
     Field surface_pressure_;        // p_s
