@@ -3,7 +3,6 @@
 // plastic strain reaches a critical value and that reach the surface are removed in the
 // increment in which they fail; the removed depth is smoothed by a 2-D Savitzky-Golay filter.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "tribosim/numerics/savitzky_golay.hpp"
+#include "tribosim/numerics/volume_removal.hpp"
 #include "tribosim/sdk.hpp"
 
 namespace {
@@ -56,10 +56,10 @@ private:
     Grid grid_;
     // work arrays, sized on the first run
     Field surface_, removed_, smoothed_;
-    std::vector<int> first_layer_;           // per column: first cuboid whose centre is below the surface
-    std::vector<unsigned char> component_;   // per cuboid (k major): in the surface-connected component
-    std::vector<int> deepest_;               // per column: deepest component cuboid, -1 if none
-    std::vector<std::array<int, 3>> stack_;  // flood fill
+    std::vector<int> first_layer_;       // per column: first cuboid whose centre is below the surface
+    std::vector<unsigned char> failed_;  // per cuboid (k major), connected removal
+    std::vector<unsigned char> seed_;    // per column: removal allowed, connected removal
+    numerics::SurfaceConnectedSet particle_;
 };
 
 ParameterSchema PlasticStrainWear::schema() {
@@ -160,11 +160,12 @@ int PlasticStrainWear::column_removal(const VolumeField& strain, const Field* la
         for (int j = 0; j < grid_.ny; ++j) {
             removed_(i, j) = 0.0;
             if (!removal_allowed(layer_failed, i, j)) continue;  // protected: no bulk loss (l.2108)
-            int k = first_layer_[index(i, j)];
-            if (k >= strain.nz() || !failed(strain, i, j, k)) continue;  // top cuboid intact
-            while (k + 1 < strain.nz() && failed(strain, i, j, k + 1)) ++k;
+            const int first = first_layer_[index(i, j)];
+            const int end =
+                numerics::failed_run_end(first, strain.nz(), [&](int k) { return failed(strain, i, j, k); });
+            if (end == first) continue;  // surface cuboid intact
             bool reached_bottom = false;
-            const double depth = crossing_depth(strain, i, j, k, dz, reached_bottom);
+            const double depth = crossing_depth(strain, i, j, end - 1, dz, reached_bottom);
             if (reached_bottom) ++bottomed;
             removed_(i, j) = std::max(0.0, depth - surface_(i, j));
         }
@@ -173,40 +174,22 @@ int PlasticStrainWear::column_removal(const VolumeField& strain, const Field* la
 
 int PlasticStrainWear::connected_removal(const VolumeField& strain, const Field* layer_failed, double dz) {
     const int nx = grid_.nx, ny = grid_.ny, nz = strain.nz();
-    const auto cuboid = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * nx + i) * ny + j; };
-    component_.assign(static_cast<std::size_t>(nz) * nx * ny, 0);
-    std::fill(deepest_.begin(), deepest_.end(), -1);
-    stack_.clear();
-    // seeds: the failed surface cuboid of each column where removal is allowed
+    failed_.resize(static_cast<std::size_t>(nz) * nx * ny);
+    seed_.resize(static_cast<std::size_t>(nx) * ny);
     for (int i = 0; i < nx; ++i)
         for (int j = 0; j < ny; ++j) {
-            const int k = first_layer_[index(i, j)];
-            if (!removal_allowed(layer_failed, i, j) || k >= nz || !failed(strain, i, j, k)) continue;
-            component_[cuboid(i, j, k)] = 1;
-            stack_.push_back({i, j, k});
+            seed_[index(i, j)] = removal_allowed(layer_failed, i, j) ? 1 : 0;
+            for (int k = 0; k < nz; ++k)
+                failed_[(static_cast<std::size_t>(k) * nx + i) * ny + j] = failed(strain, i, j, k) ? 1 : 0;
         }
-    // 6-connected flood fill through failed cuboids below the current surface (no wrap-around)
-    while (!stack_.empty()) {
-        const auto [i, j, k] = stack_.back();
-        stack_.pop_back();
-        deepest_[index(i, j)] = std::max(deepest_[index(i, j)], k);
-        const int neighbours[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k},
-                                      {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
-        for (const auto& n : neighbours) {
-            if (n[0] < 0 || n[0] >= nx || n[1] < 0 || n[1] >= ny || n[2] < 0 || n[2] >= nz) continue;
-            const std::size_t c = cuboid(n[0], n[1], n[2]);
-            if (component_[c] != 0 || !failed(strain, n[0], n[1], n[2])) continue;
-            component_[c] = 1;
-            stack_.push_back({n[0], n[1], n[2]});
-        }
-    }
-    // each column down to its deepest component cuboid (the intact material above it leaves with
+    particle_.find(nx, ny, nz, failed_, first_layer_, seed_);
+    // each column down to its deepest particle cuboid (the intact material above it leaves with
     // the particle) and the crossing below it, whose next cuboid is intact (else it would belong)
     int bottomed = 0;
     for (int i = 0; i < nx; ++i)
         for (int j = 0; j < ny; ++j) {
             removed_(i, j) = 0.0;
-            const int k = deepest_[index(i, j)];
+            const int k = particle_.deepest()[index(i, j)];
             if (k < 0 || !removal_allowed(layer_failed, i, j)) continue;
             bool reached_bottom = false;
             const double depth = crossing_depth(strain, i, j, k, dz, reached_bottom);
@@ -232,7 +215,6 @@ void PlasticStrainWear::run(NodeContext& context) {
         throw InputError(depth_field_, "the worn depth at the start of the increment is not finite");
     removed_.resize(grid_.nx, grid_.ny);
     first_layer_.resize(static_cast<std::size_t>(grid_.size()));
-    deepest_.resize(static_cast<std::size_t>(grid_.size()));
     std::size_t failed_cuboids = 0;
     for (int i = 0; i < grid_.nx; ++i)
         for (int j = 0; j < grid_.ny; ++j) {

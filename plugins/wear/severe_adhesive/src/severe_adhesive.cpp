@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tribosim/numerics/field_statistics.hpp"
+#include "tribosim/numerics/volume_removal.hpp"
 #include "tribosim/sdk.hpp"
 
 namespace {
@@ -18,12 +19,6 @@ public:
     void configure(const Params& params, const Scene& scene) override;
     NodeIo io() const override;
     void run(NodeContext& context) override;
-
-    // Bottom of the run of above-yield layers that starts at the surface, for one column
-    // (0 when the top layer is not above yield). `layer_bottoms` from layer_bottoms().
-    static double surface_connected_depth(const VolumeField& von_mises, int i, int j, double yield_stress,
-                                          const std::vector<double>& layer_bottoms);
-    static std::vector<double> layer_bottoms(const std::vector<double>& depths);
 
 private:
     enum class Failure { temperature, friction };
@@ -82,31 +77,6 @@ NodeIo SevereAdhesiveWear::io() const {
     return io;
 }
 
-std::vector<double> SevereAdhesiveWear::layer_bottoms(const std::vector<double>& depths) {
-    std::vector<double> bottoms(depths.size());
-    for (std::size_t k = 0; k < depths.size(); ++k) {
-        if (depths[k] < 0.0 || (k > 0 && !(depths[k] > depths[k - 1])))
-            throw std::invalid_argument("von_mises: layer depths must be non-negative and increasing");
-        if (k + 1 < depths.size())
-            bottoms[k] = 0.5 * (depths[k] + depths[k + 1]);
-        else if (k > 0)
-            bottoms[k] = depths[k] + 0.5 * (depths[k] - depths[k - 1]);
-        else
-            bottoms[k] = 2.0 * depths[k];  // a single layer centred at depths[0]
-    }
-    return bottoms;
-}
-
-double SevereAdhesiveWear::surface_connected_depth(const VolumeField& von_mises, int i, int j, double yield_stress,
-                                                   const std::vector<double>& layer_bottoms) {
-    double depth = 0.0;
-    for (int k = 0; k < von_mises.nz(); ++k) {
-        if (!(von_mises.layers[k](i, j) > yield_stress)) break;  // elastic layer: the run ends
-        depth = layer_bottoms[k];
-    }
-    return depth;
-}
-
 void SevereAdhesiveWear::run(NodeContext& context) {
     const VolumeField& von_mises = context.volume("von_mises");
     for (const auto& layer : von_mises.layers)
@@ -114,7 +84,7 @@ void SevereAdhesiveWear::run(NodeContext& context) {
             throw std::invalid_argument("von_mises: layers are not on the surface grid");
     if (von_mises.depths.size() != von_mises.layers.size())
         throw std::invalid_argument("von_mises: as many depths as layers expected");
-    const std::vector<double> bottoms = layer_bottoms(von_mises.depths);
+    const std::vector<double> bottoms = numerics::layer_bottoms(von_mises.depths, "von_mises");
 
     const Field* failure_signal = nullptr;
     double failure_limit = 0.0;
@@ -134,7 +104,10 @@ void SevereAdhesiveWear::run(NodeContext& context) {
     for (int i = 0; i < grid_.nx; ++i)
         for (int j = 0; j < grid_.ny; ++j) {
             if (!((*failure_signal)(i, j) > failure_limit)) continue;  // boundary layer intact
-            const double removed = surface_connected_depth(von_mises, i, j, yield_stress_, bottoms);
+            // the run of above-yield layers that starts at the surface, down to the bottom of its last layer
+            const int run_end = numerics::failed_run_end(
+                0, von_mises.nz(), [&](int k) { return von_mises.layers[k](i, j) > yield_stress_; });
+            const double removed = run_end > 0 ? bottoms[run_end - 1] : 0.0;
             if (removed <= 0.0) continue;
             depth(i, j) += removed;
             removed_sum += removed;
