@@ -39,7 +39,7 @@ add_test(NAME plugin_includes_only_sdk
 add_test(NAME sdk_numerics_split
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_library_split.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # End-to-end physics of reduced workflows through the CLI (mild-to-severe transition).
-add_executable(integration_tests integration/test_transition.cpp)
+add_executable(integration_tests integration/test_transition.cpp integration/test_running_in.cpp)
 target_link_libraries(integration_tests PRIVATE tribosim_cli_support tribosim_catch_main)
 add_dependencies(integration_tests tribosim tribosim_plugins)
 add_test(NAME integration COMMAND integration_tests)

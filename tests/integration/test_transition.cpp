@@ -38,28 +38,6 @@ struct Run {
     std::vector<std::map<std::string, double>> series;  // one row per increment
 };
 
-std::vector<std::map<std::string, double>> read_series(const std::string& path) {
-    std::istringstream in(read_file(path));
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> columns;
-    {
-        std::istringstream header(line);
-        std::string name;
-        while (std::getline(header, name, ',')) columns.push_back(name);
-    }
-    std::vector<std::map<std::string, double>> rows;
-    while (std::getline(in, line)) {
-        std::istringstream cells(line);
-        std::string cell;
-        std::map<std::string, double> row;
-        for (std::size_t c = 0; c < columns.size() && std::getline(cells, cell, ','); ++c)
-            if (!cell.empty()) row[columns[c]] = std::stod(cell);
-        rows.push_back(row);
-    }
-    return rows;
-}
-
 // Runs `workflow` at one (load, speed) with the extra --set arguments; the default build-tree
 // plugins are found without TRIBOSIM_PLUGIN_PATH.
 Run run_point(const std::string& name, const std::string& workflow, double load, double speed,
@@ -76,7 +54,7 @@ Run run_point(const std::string& name, const std::string& workflow, double load,
     const std::string point = out + "/points/point_0000";
     Run run;
     run.summary = json::parse(read_file(point + "/summary.json"));
-    if (std::filesystem::exists(point + "/series.csv")) run.series = read_series(point + "/series.csv");
+    if (std::filesystem::exists(point + "/series.csv")) run.series = read_csv_rows(point + "/series.csv");
     return run;
 }
 

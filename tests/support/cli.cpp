@@ -46,4 +46,33 @@ std::string fresh_directory(const std::string& name) {
     return path.string();
 }
 
+std::vector<std::map<std::string, double>> read_csv_rows(const std::string& path) {
+    std::istringstream in(read_file(path));
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> columns;
+    {
+        std::istringstream header(line);
+        std::string name;
+        while (std::getline(header, name, ',')) columns.push_back(name);
+    }
+    std::vector<std::map<std::string, double>> rows;
+    while (std::getline(in, line)) {
+        std::istringstream cells(line);
+        std::string cell;
+        std::map<std::string, double> row;
+        for (std::size_t c = 0; c < columns.size() && std::getline(cells, cell, ','); ++c) {
+            if (cell.empty()) continue;
+            try {
+                std::size_t used = 0;
+                const double value = std::stod(cell, &used);
+                if (used == cell.size()) row[columns[c]] = value;
+            } catch (const std::exception&) {  // a text cell (status, name)
+            }
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
 }  // namespace tribosim::testing

@@ -1,6 +1,8 @@
 #pragma once
 // Runs the tribosim executable as a user would and captures what it prints.
+#include <map>
 #include <string>
+#include <vector>
 
 namespace tribosim::testing {
 
@@ -16,5 +18,8 @@ std::string shell_quote(const std::string& text);
 std::string read_file(const std::string& path);
 // A fresh empty directory under the build tree's temporary folder.
 std::string fresh_directory(const std::string& name);
+// A numeric CSV file with a header line (series.csv, sweep tables): one map column -> value per
+// row; empty and non-numeric cells are left out.
+std::vector<std::map<std::string, double>> read_csv_rows(const std::string& path);
 
 }  // namespace tribosim::testing
