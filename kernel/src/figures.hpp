@@ -1,5 +1,6 @@
 #pragma once
-// Figures of a run folder: PNG colour maps of surface fields and an SVG transition diagram.
+// Figures of a run folder: PNG colour maps of surface fields, an SVG transition diagram, SVG
+// histories of variants side by side and an SVG map of a scalar over a two-parameter grid sweep.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,5 +24,53 @@ struct DiagramPoint {
 void write_transition_svg(const std::filesystem::path& file, const std::string& title,
                           const std::vector<DiagramPoint>& transition,
                           const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& references);
+
+// One straight piece of an iso-line.
+struct ContourSegment {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// Marching squares: the pieces of the iso-line value = level on the rectilinear grid
+// x[0..nx) by y[0..ny) (both ascending), values[j * nx + i] at (x[i], y[j]); crossings are
+// linearly interpolated along the cell edges. Cells with a corner that is not finite (NaN for
+// an excluded point) are skipped. A saddle cell is resolved by the mean of its corners.
+std::vector<ContourSegment> contour_segments(const std::vector<double>& x, const std::vector<double>& y,
+                                             const std::vector<double>& values, double level);
+
+// Iso-values between low and high: 1-2-5 steps of each decade when `log` (both > 0), else
+// about `count` evenly spaced round values strictly inside [low, high].
+std::vector<double> contour_levels(double low, double high, bool log, int count = 6);
+
+// A history: x against y; `status` empty or "ok" for a run that ended normally, else the
+// run's status, shown in the legend ("name (not_converged)").
+struct HistoryLine {
+    std::string label;
+    std::string status;
+    std::vector<double> x, y;
+};
+
+// Every line overlaid, a legend with the labels; non-finite points (and non-positive ones
+// with `log_y`) are left out. Axis labels are written as given (with their unit).
+void write_history_svg(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
+                       const std::string& y_label, const std::vector<HistoryLine>& lines, bool log_y);
+
+struct MapFigure {
+    std::string title;
+    std::string x_label, y_label, value_label;  // with units
+    std::vector<double> x, y;                   // ascending grid values
+    std::vector<double> values;                 // values[j * nx + i]; NaN: no value
+    std::vector<bool> severe;                   // failed points: marked, left out of the contours
+    bool log = false;                           // log-spaced levels, interpolation in log10(value)
+    std::vector<double> levels;                 // empty: contour_levels
+    std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> references;  // (x, y)
+    std::vector<std::pair<double, double>> transition;  // (x, y) of a transition line; may be empty
+};
+
+// Iso-value contours with labels, every grid point (mild: filled circle, severe: cross, no
+// value: open circle), reference points, the transition line and a legend.
+void write_map_svg(const std::filesystem::path& file, const MapFigure& map);
+
+// Text safe inside SVG/XML elements and attributes.
+std::string xml_escape(const std::string& text);
 
 }  // namespace tribosim::kernel

@@ -1,10 +1,12 @@
 #include "job.hpp"
 
 #include <unistd.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -129,6 +131,11 @@ std::vector<std::string> sweep_scalars(const Workflow& workflow) {
     std::vector<std::string> names;
     if (workflow.sweep.is_object() && workflow.sweep.contains("bisect"))
         names.push_back(workflow.sweep["bisect"]["until"].get<std::string>());
+    if (workflow.sweep.is_object() && workflow.sweep.contains("map")) {
+        const json& map = workflow.sweep["map"];
+        names.push_back(map["scalar"].get<std::string>());
+        if (map.contains("failed")) names.push_back(map["failed"].get<std::string>());
+    }
     return names;
 }
 
@@ -151,7 +158,8 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     RunResult result = run_model(model, store, options);
     write_json(folder / "workflow.json", model.workflow.resolved);
     write_json(folder / "summary.json", summary_json(model, result));
-    if (model.workflow.loop.type == LoopProgram::Type::increments) write_series_csv(folder / "series.csv", result);
+    if (model.workflow.loop.type == LoopProgram::Type::increments)
+        write_series_csv(folder / "series.csv", series_table(result, model.workflow.loop.load));
     write_fields(folder / "fields", model, store, "", false);
     return result;
 }
@@ -174,6 +182,7 @@ struct PointResult {
     std::string message;
     std::map<std::string, double> scalars;
     double seconds = 0.0;
+    SeriesTable series;  // as in the point's series.csv; empty for a single solve
 };
 
 // Runs the workflow with extra overrides into `folder`; sweep and variants removed.
@@ -195,6 +204,8 @@ PointResult run_point(const Workflow& base, const std::vector<Override>& overrid
         point.message = result.message;
         point.scalars = result.scalars;
         point.seconds = result.seconds;
+        if (model->workflow.loop.type == LoopProgram::Type::increments)
+            point.series = series_table(result, model->workflow.loop.load);
     } catch (const InputError& error) {
         point.status = RunStatus::bad_input;
         point.message = error.what();
@@ -229,6 +240,135 @@ std::vector<std::string> requested_columns(const Workflow& workflow, const std::
     return columns;
 }
 
+// "name (unit)" with the unit from outputs.units, else a unit the transition diagram also
+// assumes for a path ending in load (N) or speed (m/s), else the name alone.
+std::string axis_label(const Workflow& workflow, const std::string& name) {
+    if (auto it = workflow.outputs.units.find(name); it != workflow.outputs.units.end())
+        return it->second.empty() ? name : name + " (" + it->second + ")";
+    const std::string last = split_path(name).back();
+    if (name.rfind("parameters.", 0) == 0 && last == "load") return name + " (N)";
+    if (name.rfind("parameters.", 0) == 0 && (last == "speed" || last == "sliding_speed")) return name + " (m/s)";
+    return name;
+}
+
+// A transition line for a map: transition.csv of a bisection (or the run folder holding it),
+// relative to the workflow file. Its first column is the `over` path, `transition` the
+// bisected value and `<path>_low` names the bisected path; returned as (x, y) of the map.
+std::vector<std::pair<double, double>> read_transition_line(const Workflow& workflow, const std::string& x_path,
+                                                            const std::string& y_path) {
+    const std::string key = "sweep.map.transition";
+    fs::path file = workflow.sweep["map"]["transition"].get<std::string>();
+    if (file.is_relative()) file = workflow.directory() / file;
+    if (fs::is_directory(file)) file /= "transition.csv";
+    std::ifstream in(file);
+    if (!in)
+        throw InputError(key, "cannot read '" + file.string() + "' (a transition.csv or a run folder holding one)");
+    auto split = [](const std::string& line) {
+        std::vector<std::string> cells;
+        std::stringstream stream(line);
+        for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+        if (!line.empty() && line.back() == ',') cells.emplace_back();
+        return cells;
+    };
+    std::string line;
+    std::getline(in, line);
+    const auto header = split(line);
+    int transition = -1;
+    std::string bisected;
+    for (std::size_t c = 0; c < header.size(); ++c) {
+        if (header[c] == "transition") transition = static_cast<int>(c);
+        if (bisected.empty() && header[c].size() > 4 && header[c].substr(header[c].size() - 4) == "_low")
+            bisected = header[c].substr(0, header[c].size() - 4);
+    }
+    if (header.empty() || transition < 0 || bisected.empty())
+        throw InputError(key,
+                         "'" + file.string() + "' is not a transition.csv (no 'transition' and '<path>_low' columns)");
+    const std::string& over = header[0];
+    const bool over_is_y = over == y_path && bisected == x_path;
+    if (!over_is_y && !(over == x_path && bisected == y_path))
+        throw InputError(key, "'" + file.string() + "' gives " + over + " against " + bisected +
+                                  "; the map's axes are " + x_path + " and " + y_path);
+    std::vector<std::pair<double, double>> points;
+    while (std::getline(in, line)) {
+        const auto cells = split(line);
+        if (cells.size() <= static_cast<std::size_t>(transition) || cells[transition].empty()) continue;
+        try {
+            const double over_value = std::stod(cells[0]), value = std::stod(cells[transition]);
+            points.push_back(over_is_y ? std::pair{value, over_value} : std::pair{over_value, value});
+        } catch (const std::exception&) {
+            throw InputError(key, "'" + file.string() + "': not a number in line '" + line + "'");
+        }
+    }
+    std::sort(points.begin(), points.end(), [over_is_y](const auto& a, const auto& b) {
+        return over_is_y ? a.second < b.second : a.first < b.first;
+    });
+    return points;
+}
+
+// wear_map.csv and figures/wear_map.svg of a grid sweep with sweep.map.
+void write_map(const Workflow& workflow, const fs::path& folder, const std::vector<std::string>& paths,
+               const std::vector<std::vector<json>>& values, const std::vector<std::vector<std::size_t>>& combinations,
+               const std::vector<PointResult>& points, const std::vector<std::pair<double, double>>& transition) {
+    const json& request = workflow.sweep["map"];
+    const std::string x_path = request["x"].get<std::string>(), y_path = request["y"].get<std::string>();
+    const std::string scalar = request["scalar"].get<std::string>();
+    const std::string failed = request.value("failed", std::string());
+    const std::size_t px = std::find(paths.begin(), paths.end(), x_path) - paths.begin();
+    const std::size_t py = std::find(paths.begin(), paths.end(), y_path) - paths.begin();
+    MapFigure map;
+    map.log = request.value("log", false);
+    if (request.contains("levels")) map.levels = request["levels"].get<std::vector<double>>();
+    auto sorted_unique = [](const std::vector<json>& list) {
+        std::vector<double> result;
+        for (const auto& v : list) result.push_back(v.get<double>());
+        std::sort(result.begin(), result.end());
+        result.erase(std::unique(result.begin(), result.end()), result.end());
+        return result;
+    };
+    map.x = sorted_unique(values[px]);
+    map.y = sorted_unique(values[py]);
+    map.values.assign(map.x.size() * map.y.size(), NAN);
+    map.severe.assign(map.values.size(), false);
+    std::ostringstream csv;
+    csv << x_path << "," << y_path << "," << scalar << ",status,severe\n";
+    for (std::size_t index = 0; index < points.size(); ++index) {
+        const double xv = values[px][combinations[index][px]].get<double>();
+        const double yv = values[py][combinations[index][py]].get<double>();
+        const std::size_t i = std::lower_bound(map.x.begin(), map.x.end(), xv) - map.x.begin();
+        const std::size_t j = std::lower_bound(map.y.begin(), map.y.end(), yv) - map.y.begin();
+        const PointResult& point = points[index];
+        auto value = point.scalars.find(scalar);
+        auto flag = failed.empty() ? point.scalars.end() : point.scalars.find(failed);
+        const bool severe = flag != point.scalars.end() && flag->second != 0.0;
+        const double v = value == point.scalars.end() ? NAN : value->second;
+        // a point that did not end ok has no value on the map (its status is in the CSV)
+        if (point.status == RunStatus::ok) map.values[j * map.x.size() + i] = v;
+        map.severe[j * map.x.size() + i] = severe;
+        csv << format_double(xv) << "," << format_double(yv) << "," << format_double(v) << ","
+            << to_string(point.status) << "," << (severe ? 1 : 0) << "\n";
+    }
+    write_text(folder / "wear_map.csv", csv.str());
+    map.title = workflow.resolved.value("description", "map of " + scalar).substr(0, 80);
+    map.x_label = axis_label(workflow, x_path);
+    map.y_label = axis_label(workflow, y_path);
+    map.value_label = axis_label(workflow, scalar);
+    map.transition = transition;
+    if (workflow.sweep.contains("reference_points")) {
+        const std::string x_key = split_path(x_path).back(), y_key = split_path(y_path).back();
+        json sets = workflow.sweep["reference_points"];
+        if (sets.is_object()) sets = json::array({sets});
+        for (const auto& set : sets) {
+            if (!set.contains(x_key) || !set.contains(y_key)) continue;
+            std::vector<std::pair<double, double>> references;
+            for (std::size_t k = 0; k < set[x_key].size() && k < set[y_key].size(); ++k)
+                references.emplace_back(set[x_key][k].get<double>(), set[y_key][k].get<double>());
+            map.references.emplace_back(set.value("label", std::string("reference")), references);
+        }
+    }
+    fs::create_directories(folder / "figures");
+    write_map_svg(folder / "figures" / "wear_map.svg", map);
+}
+
 int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
                    const std::shared_ptr<spdlog::logger>& logger) {
     std::vector<std::string> paths;
@@ -249,6 +389,13 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
         combinations = next;
     }
     const int count = static_cast<int>(combinations.size());
+    // a map's criterion failed at any increment is a failed point, as in a bisection
+    const bool with_map = workflow.sweep.contains("map");
+    const std::string stop_when = with_map ? workflow.sweep["map"].value("failed", std::string()) : std::string();
+    std::vector<std::pair<double, double>> transition;
+    if (with_map && workflow.sweep["map"].contains("transition"))
+        transition = read_transition_line(workflow, workflow.sweep["map"]["x"].get<std::string>(),
+                                          workflow.sweep["map"]["y"].get<std::string>());
     std::vector<PointResult> points(count);
     std::mutex print_mutex;
     std::atomic<int> done{0};
@@ -258,7 +405,7 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
             overrides.push_back({paths[p], values[p][combinations[index][p]]});
         char name[32];
         std::snprintf(name, sizeof name, "point_%04d", index);
-        points[index] = run_point(workflow, overrides, folder / "points" / name, registry, logger, name);
+        points[index] = run_point(workflow, overrides, folder / "points" / name, registry, logger, name, stop_when);
         std::lock_guard lock(print_mutex);
         logger->info("sweep point {}/{} ({}): {} in {:.2f} s", ++done, count, name, to_string(points[index].status),
                      points[index].seconds);
@@ -284,6 +431,7 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
         worst = combine_exit_codes(worst, points[index].status);
     }
     write_text(folder / "sweep.csv", csv.str());
+    if (with_map) write_map(workflow, folder, paths, values, combinations, points, transition);
     return worst;
 }
 
@@ -472,6 +620,86 @@ int run_bisection(const Workflow& workflow, const fs::path& folder, int threads,
     return Bisection(workflow, folder, registry, logger).run(threads);
 }
 
+// The series scalars requested (outputs.series, node.* expanded over every history).
+std::vector<std::string> requested_series(const Workflow& workflow, const std::vector<PointResult>& points) {
+    std::vector<std::string> columns;
+    auto add = [&](const std::string& name) {
+        if (std::find(columns.begin(), columns.end(), name) == columns.end()) columns.push_back(name);
+    };
+    for (const auto& pattern : workflow.outputs.series) {
+        if (pattern.size() > 2 && pattern.substr(pattern.size() - 2) == ".*") {
+            std::string prefix = pattern.substr(0, pattern.size() - 1);
+            for (const auto& point : points)
+                for (const auto& name : point.series.columns)
+                    if (name.rfind(prefix, 0) == 0) add(name);
+        } else {
+            add(pattern);
+        }
+    }
+    return columns;
+}
+
+// variants_series.csv (one block of rows per variant, its own series.csv values) and one figure
+// per requested series scalar with every variant's history, figures/variants/<scalar>.svg.
+void write_variant_histories(const Workflow& workflow, const fs::path& folder, const std::vector<std::string>& names,
+                             const std::vector<PointResult>& points) {
+    const auto scalars = requested_series(workflow, points);
+    bool with_cycle = false, all_cycles = true, sliding = false;
+    for (const auto& point : points) {
+        if (point.series.rows.empty()) continue;
+        const bool cycles = point.series.column("cycle") >= 0;
+        with_cycle = with_cycle || cycles;
+        all_cycles = all_cycles && cycles;
+        if (int c = point.series.column("sliding_distance"); c >= 0)
+            for (const auto& row : point.series.rows) sliding = sliding || (std::isfinite(row[c]) && row[c] != 0.0);
+    }
+    std::vector<std::string> columns{"increment", "time", "load"};
+    if (with_cycle) columns.push_back("cycle");
+    columns.insert(columns.end(), scalars.begin(), scalars.end());
+    std::ostringstream csv;
+    csv << "variant";
+    for (const auto& column : columns) csv << "," << column;
+    csv << "\n";
+    for (std::size_t v = 0; v < points.size(); ++v) {
+        const SeriesTable& series = points[v].series;
+        std::vector<int> index;
+        for (const auto& column : columns) index.push_back(series.column(column));
+        for (const auto& row : series.rows) {
+            csv << names[v];
+            for (int c : index) csv << "," << (c < 0 ? "" : format_double(row[c]));
+            csv << "\n";
+        }
+    }
+    write_text(folder / "variants_series.csv", csv.str());
+
+    const bool have_rows =
+        std::any_of(points.begin(), points.end(), [](const PointResult& p) { return !p.series.rows.empty(); });
+    if (scalars.empty() || !have_rows) return;
+    const std::string x_column = with_cycle && all_cycles ? "cycle" : sliding ? "sliding_distance" : "increment";
+    const std::string x_label = x_column == "cycle"              ? "load cycles, time / period (1)"
+                                : x_column == "sliding_distance" ? "sliding distance (m)"
+                                                                 : "increment";
+    const fs::path figures = folder / "figures" / "variants";
+    fs::create_directories(figures);
+    const std::string description = workflow.resolved.value("description", std::string("variants"));
+    for (const auto& scalar : scalars) {
+        std::vector<HistoryLine> lines;
+        for (std::size_t v = 0; v < points.size(); ++v) {
+            HistoryLine line{names[v], std::string(to_string(points[v].status)), {}, {}};
+            const SeriesTable& series = points[v].series;
+            const int cx = series.column(x_column), cy = series.column(scalar);
+            if (cx >= 0 && cy >= 0)
+                for (const auto& row : series.rows) {
+                    line.x.push_back(row[cx]);
+                    line.y.push_back(row[cy]);
+                }
+            lines.push_back(std::move(line));
+        }
+        write_history_svg(figures / (scalar + ".svg"), description.substr(0, 60) + ": " + scalar, x_label,
+                          axis_label(workflow, scalar), lines, workflow.outputs.log_y(scalar));
+    }
+}
+
 int run_variants(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
                  const std::shared_ptr<spdlog::logger>& logger) {
     // The workflow as written runs too, as variant "base", so every variant has its reference.
@@ -508,6 +736,8 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
         worst = combine_exit_codes(worst, points[index].status);
     }
     write_text(folder / "variants.csv", csv.str());
+    if (!workflow.outputs.series.empty() && workflow.loop.type == LoopProgram::Type::increments)
+        write_variant_histories(workflow, folder, names, points);
     return worst;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fftw3.h>
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -127,11 +128,25 @@ std::string format_double(double value) {
     return buffer;
 }
 
-void write_series_csv(const fs::path& file, const RunResult& result) {
+int SeriesTable::column(const std::string& name) const {
+    auto it = std::find(columns.begin(), columns.end(), name);
+    return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+SeriesTable series_table(const RunResult& result, const LoadProgram& load) {
+    SeriesTable table{result.series_columns, result.series};
+    const int time = table.column("time"), load_column = table.column("load");
+    if (load.kind != LoadProgram::Kind::cycles || time < 0 || load_column < 0 || !(load.period > 0)) return table;
+    table.columns.insert(table.columns.begin() + load_column + 1, "cycle");
+    for (auto& row : table.rows) row.insert(row.begin() + load_column + 1, row[time] / load.period);
+    return table;
+}
+
+void write_series_csv(const fs::path& file, const SeriesTable& series) {
     std::ostringstream out;
-    for (std::size_t i = 0; i < result.series_columns.size(); ++i) out << (i ? "," : "") << result.series_columns[i];
+    for (std::size_t i = 0; i < series.columns.size(); ++i) out << (i ? "," : "") << series.columns[i];
     out << "\n";
-    for (const auto& row : result.series) {
+    for (const auto& row : series.rows) {
         for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << format_double(row[i]);
         out << "\n";
     }

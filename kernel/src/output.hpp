@@ -7,6 +7,7 @@
 
 #include "json_util.hpp"
 #include "runner.hpp"
+#include "workflow.hpp"
 
 namespace tribosim::kernel {
 
@@ -38,7 +39,17 @@ void write_npy(const std::filesystem::path& file, const VolumeField& volume);  /
 void write_npy(const std::filesystem::path& file, const std::vector<double>& values);
 void write_text(const std::filesystem::path& file, const std::string& text);
 void write_json(const std::filesystem::path& file, const json& value);
-void write_series_csv(const std::filesystem::path& file, const RunResult& result);
+// The per-increment history of a run as written to series.csv: the runner's columns, with
+// `cycle` (time / period, a real number; the load cycle of a row is its floor) inserted after
+// `load` when the load program is `cycles`.
+struct SeriesTable {
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+    // index of `name` in columns, or -1
+    int column(const std::string& name) const;
+};
+SeriesTable series_table(const RunResult& result, const LoadProgram& load);
+void write_series_csv(const std::filesystem::path& file, const SeriesTable& series);
 // Writes the requested fields (and volume fields) present in the store; `suffix` e.g. "_0007".
 void write_fields(const std::filesystem::path& folder, const Model& model, const Store& store,
                   const std::string& suffix, bool every_only);

@@ -1,5 +1,6 @@
 #include "workflow.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -27,6 +28,10 @@ double LoadProgram::at(double time) const {
 
 double LoadProgram::rise_time() const {
     return kind == Kind::ramp && rate > 0 ? (to - from) / rate : 0.0;
+}
+
+bool OutputRequest::log_y(const std::string& scalar) const {
+    return series_log_y_all || std::find(series_log_y.begin(), series_log_y.end(), scalar) != series_log_y.end();
 }
 
 const NodeSpec* Workflow::node(const std::string& id) const {
@@ -311,10 +316,30 @@ std::vector<std::string> string_list(const json* value, const std::string& path,
 }
 
 void read_outputs(const json& value, OutputRequest& outputs, Diagnostics& diagnostics) {
-    ObjectChecker checker(value, "outputs", diagnostics, {"scalars", "fields", "series"});
+    ObjectChecker checker(value, "outputs", diagnostics, {"scalars", "fields", "series", "series_log_y", "units"});
     if (!checker.ok()) return;
     outputs.scalars = string_list(checker.get("scalars"), "outputs.scalars", diagnostics);
     outputs.series = string_list(checker.get("series"), "outputs.series", diagnostics);
+    if (const json* log_y = checker.get("series_log_y")) {
+        if (log_y->is_boolean())
+            outputs.series_log_y_all = log_y->get<bool>();
+        else
+            outputs.series_log_y = string_list(log_y, "outputs.series_log_y", diagnostics);
+        if (!outputs.series_log_y_all && !log_y->is_boolean() && log_y->is_array() && outputs.series.empty())
+            diagnostics.error("outputs.series_log_y", "applies to series figures; list the scalars in outputs.series");
+    }
+    if (const json* units = checker.get("units")) {
+        if (!units->is_object()) {
+            diagnostics.error("outputs.units", "must map scalar names or parameter paths to unit strings");
+        } else {
+            for (const auto& [name, unit] : units->items()) {
+                if (unit.is_string())
+                    outputs.units[name] = unit.get<std::string>();
+                else
+                    diagnostics.error(join_path("outputs.units", name), "must be a unit string, e.g. \"m/s\"");
+            }
+        }
+    }
     for (const auto& list : {outputs.scalars, outputs.series})
         for (const auto& name : list)
             if (name.find('.') == std::string::npos)
@@ -342,8 +367,46 @@ void read_outputs(const json& value, OutputRequest& outputs, Diagnostics& diagno
         diagnostics.error("outputs", "requests nothing: list scalars, fields or series");
 }
 
+// sweep.map: a map of one scalar over the two varied paths of a grid sweep.
+void check_map(const json& map, const json* grid, Diagnostics& diagnostics) {
+    ObjectChecker checker(map, "sweep.map", diagnostics, {"scalar", "x", "y", "log", "failed", "levels", "transition"});
+    if (!checker.ok()) return;
+    if (!grid) {
+        diagnostics.error("sweep.map",
+                          "needs a 'grid' sweep (a bisection gives transition.csv; overlay it with "
+                          "'transition' in the map of a grid sweep)");
+        return;
+    }
+    for (const char* key : {"scalar", "failed"})
+        if (auto name = checker.string(key, std::string(key) == "scalar"); name && name->find('.') == std::string::npos)
+            diagnostics.error(checker.path(key), "scalar '" + *name + "' must be named <node>.<quantity>");
+    auto x = checker.string("x", true), y = checker.string("y", true);
+    checker.boolean("log", false);
+    checker.string("transition", false);
+    if (const json* levels = checker.get("levels")) {
+        if (!levels->is_array() || levels->empty() ||
+            !std::all_of(levels->begin(), levels->end(), [](const json& v) { return v.is_number(); }))
+            diagnostics.error("sweep.map.levels", "must be a non-empty list of numbers (the iso-values)");
+    }
+    if (!x || !y || !grid->is_object()) return;
+    if (*x == *y) diagnostics.error("sweep.map.y", "must differ from 'x'");
+    for (const auto& [key, path] : {std::pair<std::string, std::string>{"x", *x}, {"y", *y}}) {
+        if (!grid->contains(path)) {
+            diagnostics.error(checker.path(key), "'" + path + "' is not a path of sweep.grid");
+            continue;
+        }
+        const json& values = (*grid)[path];
+        if (values.is_array() &&
+            !std::all_of(values.begin(), values.end(), [](const json& v) { return v.is_number(); }))
+            diagnostics.error(join_path("sweep.grid", path), "a map axis takes numbers only");
+    }
+    for (const auto& [path, values] : grid->items())
+        if (path != *x && path != *y && values.is_array() && values.size() > 1)
+            diagnostics.error("sweep.map", "the grid also varies '" + path + "'; a map needs exactly two varied paths");
+}
+
 void check_sweep(const json& sweep, Diagnostics& diagnostics) {
-    ObjectChecker checker(sweep, "sweep", diagnostics, {"grid", "bisect", "over", "reference_points"});
+    ObjectChecker checker(sweep, "sweep", diagnostics, {"grid", "bisect", "over", "reference_points", "map"});
     if (!checker.ok()) return;
     if (checker.has("grid") == checker.has("bisect")) {
         diagnostics.error("sweep", "give exactly one of 'grid' or 'bisect'");
@@ -370,6 +433,7 @@ void check_sweep(const json& sweep, Diagnostics& diagnostics) {
     }
     if (const json* over = checker.get("over")) check_values(*over, "sweep.over");
     if (checker.has("over") && checker.has("grid")) diagnostics.error("sweep.over", "only with 'bisect'");
+    if (const json* map = checker.get("map")) check_map(*map, checker.get("grid"), diagnostics);
     if (const json* reference = checker.get("reference_points")) {
         // {"label": ..., "load": [...], "speed": [...]} or a list of such sets
         auto check_set = [&](const json& set, const std::string& path) {

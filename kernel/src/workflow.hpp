@@ -1,6 +1,7 @@
 #pragma once
 // Reading and checking a workflow file (docs/workflows.md is the reference).
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,13 @@ struct OutputRequest {
     std::vector<std::string> scalars;  // "node.quantity" or "node.*"
     std::vector<FieldRequest> fields;
     std::vector<std::string> series;  // as scalars
+    // Series figures with a logarithmic y axis: every one (series_log_y = true) or those named.
+    bool series_log_y_all = false;
+    std::vector<std::string> series_log_y;
+    // Units shown on figure axes, by scalar name ("wear.wear_volume") or parameter path
+    // ("parameters.speed"); outputs.units.
+    std::map<std::string, std::string> units;
+    bool log_y(const std::string& scalar) const;
 };
 
 struct NodeSpec {
