@@ -408,3 +408,30 @@ TEST_CASE("a grid sweep map: severe points marked and left out of the contours, 
     CHECK_THAT(result.output, Catch::Contains("sweep.map.transition"));
     CHECK(!fs::exists(dir + "/wrong"));
 }
+
+TEST_CASE("a log map draws log-spaced labelled contours and marks a severe point", "[figures]") {
+    // value = 3e-9 * 10^(x + y); in log10(value) the iso-lines x + y = const are straight
+    tribosim::kernel::MapFigure map;
+    map.title = "log map";
+    map.x_label = "x (m)";
+    map.y_label = "y (m)";
+    map.value_label = "value (1)";
+    map.x = {0, 1, 2, 3};
+    map.y = {0, 1, 2};
+    for (double yj : map.y)
+        for (double xi : map.x) map.values.push_back(3e-9 * std::pow(10.0, xi + yj));
+    map.severe.assign(map.values.size(), false);
+    map.severe[2 * 4 + 3] = true;  // (3, 2): the largest value, 3e-4
+    map.log = true;
+    const std::string dir = fresh_directory("figures_log_map");
+    tribosim::kernel::write_map_svg(dir + "/map.svg", map);
+    SvgContent svg = read_svg(dir + "/map.svg");
+    // without the severe 3e-4, the mild values span 3e-9 .. 3e-5, more than four decades of
+    // 1-2-5 steps: the decades 1e-8 .. 1e-5
+    CHECK(svg.classes["contour"] == 4);
+    for (const char* label : {"1e-08", "1e-07", "1e-06", "1e-05"}) CHECK(has_text(svg, label));
+    CHECK(!has_text(svg, "0.0001"));
+    CHECK(svg.classes["severe"] == 1);
+    CHECK(svg.classes["mild"] == 11);
+    CHECK(has_text(svg, "contours (log-spaced): 4 levels"));
+}
