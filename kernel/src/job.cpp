@@ -741,6 +741,14 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     return worst;
 }
 
+// Inputs of a sweep read from other files (a map's transition line): checked before anything runs.
+void check_sweep_files(const Workflow& workflow) {
+    if (!workflow.sweep.is_object() || !workflow.sweep.contains("map")) return;
+    const json& map = workflow.sweep["map"];
+    if (map.contains("transition"))
+        read_transition_line(workflow, map["x"].get<std::string>(), map["y"].get<std::string>());
+}
+
 void print_error(const std::exception& error) {
     std::cerr << "error: " << error.what() << std::endl;
 }
@@ -775,6 +783,7 @@ int validate_job(const JobOptions& options, PluginRegistry& registry) {
     try {
         Workflow workflow = read_workflow(options.workflow, options.overrides);
         auto model = build_model(workflow, registry, sweep_scalars(workflow));
+        check_sweep_files(workflow);
         std::cout << options.workflow.string() << ": valid\n";
         for (const auto& node : model->nodes)
             std::cout << "  " << (node.needed ? "run " : "skip") << "  " << node.spec.id << " (" << node.spec.plugin
@@ -792,6 +801,7 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
         // Everything is checked before anything is written.
         Workflow workflow = read_workflow(options.workflow, options.overrides);
         model = build_model(workflow, registry, sweep_scalars(workflow));
+        check_sweep_files(model->workflow);
     } catch (const InputError& error) {
         print_error(error);
         return kExitBadInput;

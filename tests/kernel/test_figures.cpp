@@ -407,6 +407,14 @@ TEST_CASE("a grid sweep map: severe points marked and left out of the contours, 
     CHECK(result.exit_code == 2);
     CHECK_THAT(result.output, Catch::Contains("sweep.map.transition"));
     CHECK(!fs::exists(dir + "/wrong"));
+    result = run_tribosim("validate " + shell_quote(dir + "/wrong_transition.json"));  // checked before running
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("sweep.map.transition"));
+    wrong["sweep"]["map"]["transition"] = "no_such_run";
+    write_json_file(dir + "/missing_transition.json", wrong);
+    result = run_tribosim("validate " + shell_quote(dir + "/missing_transition.json"));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("no_such_run"));
 }
 
 TEST_CASE("a log map draws log-spaced labelled contours and marks a severe point", "[figures]") {
