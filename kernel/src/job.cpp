@@ -347,6 +347,18 @@ void write_map(const Workflow& workflow, const fs::path& folder, const std::vect
         csv << format_double(xv) << "," << format_double(yv) << "," << format_double(v) << ","
             << to_string(point.status) << "," << (severe ? 1 : 0) << "\n";
     }
+    // a name no point produced is a typo, not a map of empty values
+    if (std::none_of(points.begin(), points.end(), [&](const PointResult& p) { return p.scalars.count(scalar) > 0; })) {
+        std::string produced;
+        for (const auto& point : points)
+            if (point.status == RunStatus::ok) {
+                for (const auto& [name, value] : point.scalars) produced += (produced.empty() ? "" : ", ") + name;
+                break;
+            }
+        throw InputError("sweep.map.scalar",
+                         "'" + scalar + "' was produced by no point" +
+                             (produced.empty() ? std::string() : " (a point gives: " + produced + ")"));
+    }
     write_text(folder / "wear_map.csv", csv.str());
     map.title = workflow.resolved.value("description", "map of " + scalar).substr(0, 80);
     map.x_label = axis_label(workflow, x_path);
@@ -642,7 +654,7 @@ std::vector<std::string> requested_series(const Workflow& workflow, const std::v
 // variants_series.csv (one block of rows per variant, its own series.csv values) and one figure
 // per requested series scalar with every variant's history, figures/variants/<scalar>.svg.
 void write_variant_histories(const Workflow& workflow, const fs::path& folder, const std::vector<std::string>& names,
-                             const std::vector<PointResult>& points) {
+                             const std::vector<PointResult>& points, spdlog::logger& logger) {
     const auto scalars = requested_series(workflow, points);
     bool with_cycle = false, all_cycles = true, sliding = false;
     for (const auto& point : points) {
@@ -683,6 +695,11 @@ void write_variant_histories(const Workflow& workflow, const fs::path& folder, c
     fs::create_directories(figures);
     const std::string description = workflow.resolved.value("description", std::string("variants"));
     for (const auto& scalar : scalars) {
+        if (std::none_of(points.begin(), points.end(),
+                         [&](const PointResult& p) { return p.series.column(scalar) >= 0; })) {
+            logger.warn("outputs.series: no variant has a history of '{}'; no figure drawn", scalar);
+            continue;
+        }
         std::vector<HistoryLine> lines;
         for (std::size_t v = 0; v < points.size(); ++v) {
             HistoryLine line{names[v], std::string(to_string(points[v].status)), {}, {}};
@@ -737,7 +754,7 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     }
     write_text(folder / "variants.csv", csv.str());
     if (!workflow.outputs.series.empty() && workflow.loop.type == LoopProgram::Type::increments)
-        write_variant_histories(workflow, folder, names, points);
+        write_variant_histories(workflow, folder, names, points, *logger);
     return worst;
 }
 

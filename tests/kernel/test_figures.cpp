@@ -410,6 +410,14 @@ TEST_CASE("a grid sweep map: severe points marked and left out of the contours, 
     result = run_tribosim("validate " + shell_quote(dir + "/wrong_transition.json"));  // checked before running
     CHECK(result.exit_code == 2);
     CHECK_THAT(result.output, Catch::Contains("sweep.map.transition"));
+    // a scalar no point produced is reported (after the points ran, when it is first known)
+    json typo = map;
+    typo["sweep"]["map"]["scalar"] = "thermal.max_temprature";
+    write_json_file(dir + "/typo.json", typo);
+    result = run_tribosim("run " + shell_quote(dir + "/typo.json") + " --quiet --out " + shell_quote(dir + "/typo"));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("sweep.map.scalar") && Catch::Contains("thermal.max_temperature,"));
+    CHECK(!fs::exists(dir + "/typo"));
     wrong["sweep"]["map"]["transition"] = "no_such_run";
     write_json_file(dir + "/missing_transition.json", wrong);
     result = run_tribosim("validate " + shell_quote(dir + "/missing_transition.json"));
