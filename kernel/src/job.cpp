@@ -158,8 +158,12 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     RunResult result = run_model(model, store, options);
     write_json(folder / "workflow.json", model.workflow.resolved);
     write_json(folder / "summary.json", summary_json(model, result));
-    if (model.workflow.loop.type == LoopProgram::Type::increments)
-        write_series_csv(folder / "series.csv", series_table(result, model.workflow.loop.load));
+    if (model.workflow.loop.type == LoopProgram::Type::increments) {
+        const SeriesTable series = series_table(result, model.workflow.loop.load);
+        write_series_csv(folder / "series.csv", series);
+        const SeriesTable cycles = cycle_table(series, model.workflow.loop.load);
+        if (!cycles.rows.empty()) write_series_csv(folder / "cycles.csv", cycles);
+    }
     write_fields(folder / "fields", model, store, "", false);
     return result;
 }

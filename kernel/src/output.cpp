@@ -142,6 +142,45 @@ SeriesTable series_table(const RunResult& result, const LoadProgram& load) {
     return table;
 }
 
+SeriesTable cycle_table(const SeriesTable& series, const LoadProgram& load) {
+    SeriesTable table;
+    const int time = series.column("time"), load_column = series.column("load");
+    if (load.kind != LoadProgram::Kind::cycles || !(load.period > 0) || time < 0 || load_column < 0) return table;
+    std::vector<int> scalars;  // the columns of node scalars ("node.quantity")
+    for (int c = 0; c < static_cast<int>(series.columns.size()); ++c)
+        if (series.columns[static_cast<std::size_t>(c)].find('.') != std::string::npos) scalars.push_back(c);
+    table.columns = {"cycle", "complete", "increments", "peak_load", "peak_increment"};
+    for (int c : scalars) table.columns.push_back(series.columns[static_cast<std::size_t>(c)]);
+    for (int c : scalars) table.columns.push_back(series.columns[static_cast<std::size_t>(c)] + "@peak");
+    const int increment = series.column("increment");
+    std::size_t first = 0;
+    while (first < series.rows.size()) {
+        // cycle of the first row: the end time t lies in ((k - 1) P, k P]; a relative 1e-9 keeps
+        // t = k P (accumulated in floating point) in cycle k
+        const double periods = series.rows[first][static_cast<std::size_t>(time)] / load.period;
+        const double cycle = std::max(1.0, std::ceil(periods - 1e-9));
+        std::size_t last = first, peak = first;
+        while (last + 1 < series.rows.size() &&
+               series.rows[last + 1][static_cast<std::size_t>(time)] / load.period <= cycle + 1e-9) {
+            ++last;
+            if (series.rows[last][static_cast<std::size_t>(load_column)] >
+                series.rows[peak][static_cast<std::size_t>(load_column)])
+                peak = last;
+        }
+        const auto& end = series.rows[last];
+        const bool complete = std::abs(end[static_cast<std::size_t>(time)] / load.period - cycle) <= 1e-9 * cycle;
+        std::vector<double> row{cycle, complete ? 1.0 : 0.0, static_cast<double>(last - first + 1),
+                                series.rows[peak][static_cast<std::size_t>(load_column)],
+                                increment >= 0 ? series.rows[peak][static_cast<std::size_t>(increment)]
+                                               : static_cast<double>(peak)};
+        for (int c : scalars) row.push_back(end[static_cast<std::size_t>(c)]);
+        for (int c : scalars) row.push_back(series.rows[peak][static_cast<std::size_t>(c)]);
+        table.rows.push_back(std::move(row));
+        first = last + 1;
+    }
+    return table;
+}
+
 void write_series_csv(const fs::path& file, const SeriesTable& series) {
     std::ostringstream out;
     for (std::size_t i = 0; i < series.columns.size(); ++i) out << (i ? "," : "") << series.columns[i];

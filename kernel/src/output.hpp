@@ -49,6 +49,12 @@ struct SeriesTable {
     int column(const std::string& name) const;
 };
 SeriesTable series_table(const RunResult& result, const LoadProgram& load);
+// One row per load cycle of a `cycles` program (empty otherwise): cycle k = 1, 2, ... holds the
+// increments ending in ((k - 1) period, k period]; columns `cycle`, `complete` (1 when the cycle's
+// last increment ends at k period), `increments`, `peak_load`, `peak_increment`, then every
+// scalar column of `series` twice: its value at the end of the cycle (`<name>`) and at the
+// cycle's first increment of peak load (`<name>@peak`).
+SeriesTable cycle_table(const SeriesTable& series, const LoadProgram& load);
 void write_series_csv(const std::filesystem::path& file, const SeriesTable& series);
 // Writes the requested fields (and volume fields) present in the store; `suffix` e.g. "_0007".
 void write_fields(const std::filesystem::path& folder, const Model& model, const Store& store,

@@ -16,6 +16,7 @@
 
 #include "cli.hpp"
 #include "figures.hpp"
+#include "output.hpp"
 
 using namespace tribosim::testing;
 using tribosim::kernel::contour_levels;
@@ -450,4 +451,45 @@ TEST_CASE("a log map draws log-spaced labelled contours and marks a severe point
     CHECK(svg.classes["severe"] == 1);
     CHECK(svg.classes["mild"] == 11);
     CHECK(has_text(svg, "contours (log-spaced): 4 levels"));
+}
+
+TEST_CASE("cycles.csv: one row per load cycle, values at the cycle's end and at its peak load") {
+    using tribosim::kernel::LoadProgram;
+    using tribosim::kernel::SeriesTable;
+    LoadProgram load;
+    load.kind = LoadProgram::Kind::cycles;
+    load.minimum = 0.0;
+    load.maximum = 2.0;
+    load.period = 0.4;
+    // 4 increments per cycle (dt = 0.1), 2.5 cycles; t accumulates as a sum of 0.1 to test the
+    // tolerance at t = k period
+    SeriesTable series;
+    series.columns = {"increment", "time", "load", "node.volume", "node.friction"};
+    double t = 0.0, volume = 0.0;
+    for (int n = 0; n < 10; ++n) {
+        t += 0.1;
+        volume += 1.0 + n;
+        series.rows.push_back({static_cast<double>(n), t, load.at(t), volume, 0.1 * n});
+    }
+    const SeriesTable cycles = tribosim::kernel::cycle_table(series, load);
+    REQUIRE(cycles.rows.size() == 3);
+    REQUIRE(cycles.column("node.volume@peak") >= 0);
+    const auto at = [&](std::size_t row, const char* name) { return cycles.rows[row][cycles.column(name)]; };
+    for (std::size_t k = 0; k < 3; ++k) {
+        CHECK(at(k, "cycle") == static_cast<double>(k + 1));
+        CHECK(at(k, "peak_load") == Approx(2.0));
+        CHECK(at(k, "peak_increment") == static_cast<double>(4 * k + 1));  // t = 0.2 + 0.4 k
+        CHECK(at(k, "node.friction@peak") == Approx(0.1 * (4 * k + 1)));
+    }
+    CHECK(at(0, "complete") == 1.0);
+    CHECK(at(1, "complete") == 1.0);
+    CHECK(at(2, "complete") == 0.0);  // 2 of its 4 increments ran
+    CHECK(at(0, "increments") == 4.0);
+    CHECK(at(2, "increments") == 2.0);
+    CHECK(at(0, "node.volume") == Approx(1 + 2 + 3 + 4));  // end of cycle 1: increments 0..3
+    CHECK(at(1, "node.volume") == Approx(36.0));           // 1 + ... + 8
+    CHECK(at(2, "node.volume") == Approx(55.0));
+    // no cycles program: no table
+    load.kind = LoadProgram::Kind::constant;
+    CHECK(tribosim::kernel::cycle_table(series, load).rows.empty());
 }
