@@ -1,0 +1,1 @@
+tribosim_plugin(wear.tribochemical SOURCES src/tribochemical.cpp TESTS tests/test_tribochemical.cpp LIBRARIES tribosim::numerics)
