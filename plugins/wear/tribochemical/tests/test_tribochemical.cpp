@@ -338,3 +338,36 @@ TEST_CASE("tribochemical: bad input names its key", "[wear.tribochemical]") {
         CHECK(error.where() == "stress.xz");
     }
 }
+
+TEST_CASE("tribochemical: the thin-film stress form yields under pure pressure only at 1.75 sigma_y",
+          "[wear.tribochemical]") {
+    // thin film, sigma_zz = -p, sigma_xx = sigma_yy = -nu/(1 - nu) p: q = p (1 - 2 nu)/(1 - nu)
+    Scene scene = disk_scene(8, 4);
+    const double onset = kLayerYield * (1.0 - kLayerNu) / (1.0 - 2.0 * kLayerNu);
+    CHECK(onset == Approx(1.75 * kLayerYield).epsilon(1e-12));
+    auto film = configured(scene, [] {
+        auto v = constants();
+        v["stress_form"] = std::string("thin_film");
+        return v;
+    }());
+    for (const double p : {0.99 * onset, 1.2 * onset}) {
+        TestContext context = loaded(scene, chord_pressure(p));
+        context.sliding_increment_value = 0.1;
+        film->run(context);
+        INFO("p / onset = " << p / onset);
+        if (p < onset) {
+            CHECK(context.scalar("max_indentation") == 0.0);
+            CHECK(context.scalar("wear_volume") == 0.0);
+        } else {
+            // radial return from q = p (1 - 2 nu)/(1 - nu): d_eps_zz = -(q - sigma_y)/(3 G) (s_zz / q = -2/3)
+            const double q = p * (1.0 - 2.0 * kLayerNu) / (1.0 - kLayerNu);
+            CHECK(context.scalar("max_indentation") ==
+                  Approx((q - kLayerYield) / (3.0 * kLayerShear) * kThickness).epsilon(1e-12));
+        }
+    }
+    // the thesis form yields at p = sigma_y: the same pressure wears there
+    auto thesis = configured(scene, constants());
+    TestContext context = loaded(scene, chord_pressure(0.99 * onset));
+    thesis->run(context);
+    CHECK(context.scalar("max_indentation") == Approx(closed_form_indentation(0.99 * onset)).epsilon(1e-12));
+}
