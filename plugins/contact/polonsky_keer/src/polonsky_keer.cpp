@@ -8,6 +8,7 @@
 
 #include "tribosim/abi.hpp"
 #include "tribosim/errors.hpp"
+#include "tribosim/inputs.hpp"
 #include "tribosim/kinds.hpp"
 #include "tribosim/numerics/polonsky_keer.hpp"
 #include "tribosim/params.hpp"
@@ -128,9 +129,9 @@ public:
         // h = max(s) - s (heights are positive towards the counter body)
         Field summit = grid.zeros();
         for (int b = 0; b < 2; ++b) {
-            if (context.has_field(height_[b])) summit += checked(context, height_[b]);
-            if (context.has_field(wear_[b])) summit -= checked(context, wear_[b]);
-            if (context.has_field(adhesive_wear_[b])) summit -= checked(context, adhesive_wear_[b]);
+            if (context.has_field(height_[b])) summit += finite_grid_field(context, height_[b]);
+            if (context.has_field(wear_[b])) summit -= finite_grid_field(context, wear_[b]);
+            if (context.has_field(adhesive_wear_[b])) summit -= finite_grid_field(context, adhesive_wear_[b]);
         }
         if (hardness_cap_) summit -= *plastic_base;
         separation_ = summit.maxCoeff() - summit;
@@ -143,7 +144,7 @@ public:
             if (auto problem = numerics::load_problem(settings, grid)) throw InputError("loop.load", *problem);
         }
         const bool have_friction_field = context.has_field("friction_coefficient");
-        if (have_friction_field) settings.friction = &checked(context, "friction_coefficient");
+        if (have_friction_field) settings.friction = &finite_grid_field(context, "friction_coefficient");
 
         Field& pressure = context.output("pressure");
         settings.warm_start =
@@ -189,14 +190,6 @@ public:
     }
 
 private:
-    const Field& checked(const NodeContext& context, const std::string& name) const {
-        const Field& field = context.field(name);
-        if (field.rows() != scene_.grid.nx || field.cols() != scene_.grid.ny)
-            throw InputError(name, "field is not on the scene grid");
-        if (!field.allFinite()) throw InputError(name, "field has non-finite values");
-        return field;
-    }
-
     // extent in x of the cells in contact, m
     double contact_width(const Field& pressure) const {
         int first = -1, last = -1;

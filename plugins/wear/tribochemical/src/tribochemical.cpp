@@ -124,12 +124,12 @@ public:
     }
 
     void run(NodeContext& context) override {
-        const Field& pressure = checked(context.field("pressure"), "pressure");
-        const Field& mask = checked(context.field("contact_mask"), "contact_mask");
+        const Field& pressure = on_grid(context.field("pressure"), grid_, "pressure");
+        const Field& mask = on_grid(context.field("contact_mask"), grid_, "contact_mask");
         std::array<const Field*, 6> stress{};
         for (std::size_t c = 0; c < kStressNames.size(); ++c) stress[c] = &surface_layer(context, kStressNames[c]);
         const Field* temperature = context.has_field(temperature_field_)
-                                       ? &checked(context.field(temperature_field_), temperature_field_)
+                                       ? &on_grid(context.field(temperature_field_), grid_, temperature_field_)
                                        : nullptr;
         Field& indentation_out = context.output("layer_indentation");
         Field& rate_out = context.output("tribochemical_wear_rate");
@@ -232,22 +232,6 @@ private:
             throw ParameterError(profile_.covered_depth() < balance_thickness_ ? "profile_depths" : "profile_fractions",
                                  error.what());
         }
-    }
-
-    // The layer of a stress volume at depth 0 (stress.love: `depths` [0, ...] or surface_layer).
-    const Field& surface_layer(const NodeContext& context, const char* name) const {
-        const VolumeField& volume = context.volume(name);
-        for (std::size_t k = 0; k < volume.depths.size() && k < volume.layers.size(); ++k)
-            if (volume.depths[k] == 0.0) return checked(volume.layers[k], name);
-        throw InputError(name,
-                         "the stress node has no layer at depth 0 (stress.love: give `depths` starting at 0, "
-                         "or `surface_layer` true)");
-    }
-
-    const Field& checked(const Field& field, const std::string& name) const {
-        if (field.rows() != grid_.nx || field.cols() != grid_.ny)
-            throw InputError(name, "field is not on the scene grid");
-        return field;
     }
 
     const LayerMaterial* material_ = nullptr;
