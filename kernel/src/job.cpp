@@ -255,13 +255,18 @@ std::string axis_label(const Workflow& workflow, const std::string& name) {
     return name;
 }
 
+int run_bisection(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
+                  const std::shared_ptr<spdlog::logger>& logger);
+
 // A transition line for a map: transition.csv of a bisection (or the run folder holding it),
 // relative to the workflow file. Its first column is the `over` path, `transition` the
 // bisected value and `<path>_low` names the bisected path; returned as (x, y) of the map.
 std::vector<std::pair<double, double>> read_transition_line(const Workflow& workflow, const std::string& x_path,
-                                                            const std::string& y_path) {
+                                                            const std::string& y_path, const fs::path& run_folder = {}) {
     const std::string key = "sweep.map.transition";
-    fs::path file = workflow.sweep["map"]["transition"].get<std::string>();
+    const json& source = workflow.sweep["map"]["transition"];
+    // {"bisect": ...}: the bisection this run made in its transition/ folder
+    fs::path file = source.is_object() ? run_folder / "transition" : fs::path(source.get<std::string>());
     if (file.is_relative()) file = workflow.directory() / file;
     if (fs::is_directory(file)) file /= "transition.csv";
     std::ifstream in(file);
@@ -409,9 +414,24 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
     const bool with_map = workflow.sweep.contains("map");
     const std::string stop_when = with_map ? workflow.sweep["map"].value("failed", std::string()) : std::string();
     std::vector<std::pair<double, double>> transition;
-    if (with_map && workflow.sweep["map"].contains("transition"))
+    if (with_map && workflow.sweep["map"].contains("transition")) {
+        const json& map = workflow.sweep["map"];
+        if (map["transition"].is_object()) {
+            // the map's own transition line: the bisection over the map's y values, run first
+            // into transition/ (its transition.csv, evaluations and diagram)
+            const std::string y = map["y"].get<std::string>();
+            json raw = workflow.raw;
+            raw["sweep"] = json{{"bisect", map["transition"]["bisect"]}, {"over", {{y, workflow.sweep["grid"][y]}}}};
+            if (workflow.sweep.contains("reference_points"))
+                raw["sweep"]["reference_points"] = workflow.sweep["reference_points"];
+            raw.erase("variants");
+            const Workflow bisection = build_workflow(workflow.file, raw, {});
+            logger->info("transition line: bisection of '{}' over '{}'", map["transition"]["bisect"]["path"].get<std::string>(), y);
+            run_bisection(bisection, folder / "transition", threads, registry, logger);
+        }
         transition = read_transition_line(workflow, workflow.sweep["map"]["x"].get<std::string>(),
-                                          workflow.sweep["map"]["y"].get<std::string>());
+                                          workflow.sweep["map"]["y"].get<std::string>(), folder);
+    }
     std::vector<PointResult> points(count);
     std::mutex print_mutex;
     std::atomic<int> done{0};
@@ -766,7 +786,7 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
 void check_sweep_files(const Workflow& workflow) {
     if (!workflow.sweep.is_object() || !workflow.sweep.contains("map")) return;
     const json& map = workflow.sweep["map"];
-    if (map.contains("transition"))
+    if (map.contains("transition") && map["transition"].is_string())
         read_transition_line(workflow, map["x"].get<std::string>(), map["y"].get<std::string>());
 }
 

@@ -367,6 +367,19 @@ void read_outputs(const json& value, OutputRequest& outputs, Diagnostics& diagno
         diagnostics.error("outputs", "requests nothing: list scalars, fields or series");
 }
 
+// sweep.bisect, or the bisection of a map's transition line: the bisected path, its range, the
+// resolution and the criterion scalar.
+void check_bisect(const json& bisect, const std::string& path, Diagnostics& diagnostics) {
+    ObjectChecker b(bisect, path, diagnostics, {"path", "low", "high", "resolution", "until"});
+    if (!b.ok()) return;
+    b.string("path", true);
+    auto low = b.number("low", true, "");
+    auto high = b.number("high", true, "");
+    b.number("resolution", true, "", 0.0, std::numeric_limits<double>::infinity(), true);
+    b.string("until", true);
+    if (low && high && !(*low < *high)) diagnostics.error(path, "'low' must be below 'high'");
+}
+
 // sweep.map: a map of one scalar over the two varied paths of a grid sweep.
 void check_map(const json& map, const json* grid, Diagnostics& diagnostics) {
     ObjectChecker checker(map, "sweep.map", diagnostics, {"scalar", "x", "y", "log", "failed", "levels", "transition"});
@@ -382,7 +395,19 @@ void check_map(const json& map, const json* grid, Diagnostics& diagnostics) {
             diagnostics.error(checker.path(key), "scalar '" + *name + "' must be named <node>.<quantity>");
     auto x = checker.string("x", true), y = checker.string("y", true);
     checker.boolean("log", false);
-    checker.string("transition", false);
+    // a transition line: a transition.csv (or run folder) to read, or {"bisect": {...}} to run first
+    if (const json* transition = checker.get("transition")) {
+        if (transition->is_object()) {
+            ObjectChecker t(*transition, "sweep.map.transition", diagnostics, {"bisect"});
+            if (const json* bisect = t.get("bisect"))
+                check_bisect(*bisect, "sweep.map.transition.bisect", diagnostics);
+            else
+                diagnostics.error("sweep.map.transition", "an object here needs 'bisect' (the bisection to run)");
+        } else if (!transition->is_string()) {
+            diagnostics.error("sweep.map.transition",
+                              "must be a transition.csv or run folder (string) or {\"bisect\": {...}}");
+        }
+    }
     if (const json* levels = checker.get("levels")) {
         if (!levels->is_array() || levels->empty() ||
             !std::all_of(levels->begin(), levels->end(), [](const json& v) { return v.is_number(); }))
@@ -422,15 +447,7 @@ void check_sweep(const json& sweep, Diagnostics& diagnostics) {
                 diagnostics.error(join_path(path, key), "must be a non-empty list of values");
     };
     if (const json* grid = checker.get("grid")) check_values(*grid, "sweep.grid");
-    if (const json* bisect = checker.get("bisect")) {
-        ObjectChecker b(*bisect, "sweep.bisect", diagnostics, {"path", "low", "high", "resolution", "until"});
-        b.string("path", true);
-        auto low = b.number("low", true, "");
-        auto high = b.number("high", true, "");
-        b.number("resolution", true, "", 0.0, std::numeric_limits<double>::infinity(), true);
-        b.string("until", true);
-        if (low && high && !(*low < *high)) diagnostics.error("sweep.bisect", "'low' must be below 'high'");
-    }
+    if (const json* bisect = checker.get("bisect")) check_bisect(*bisect, "sweep.bisect", diagnostics);
     if (const json* over = checker.get("over")) check_values(*over, "sweep.over");
     if (checker.has("over") && checker.has("grid")) diagnostics.error("sweep.over", "only with 'bisect'");
     if (const json* map = checker.get("map")) check_map(*map, checker.get("grid"), diagnostics);
