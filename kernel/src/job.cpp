@@ -262,7 +262,8 @@ int run_bisection(const Workflow& workflow, const fs::path& folder, int threads,
 // relative to the workflow file. Its first column is the `over` path, `transition` the
 // bisected value and `<path>_low` names the bisected path; returned as (x, y) of the map.
 std::vector<std::pair<double, double>> read_transition_line(const Workflow& workflow, const std::string& x_path,
-                                                            const std::string& y_path, const fs::path& run_folder = {}) {
+                                                            const std::string& y_path,
+                                                            const fs::path& run_folder = {}) {
     const std::string key = "sweep.map.transition";
     const json& source = workflow.sweep["map"]["transition"];
     // {"bisect": ...}: the bisection this run made in its transition/ folder
@@ -426,7 +427,8 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
                 raw["sweep"]["reference_points"] = workflow.sweep["reference_points"];
             raw.erase("variants");
             const Workflow bisection = build_workflow(workflow.file, raw, {});
-            logger->info("transition line: bisection of '{}' over '{}'", map["transition"]["bisect"]["path"].get<std::string>(), y);
+            logger->info("transition line: bisection of '{}' over '{}'",
+                         map["transition"]["bisect"]["path"].get<std::string>(), y);
             run_bisection(bisection, folder / "transition", threads, registry, logger);
         }
         transition = read_transition_line(workflow, workflow.sweep["map"]["x"].get<std::string>(),

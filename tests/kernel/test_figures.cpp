@@ -308,11 +308,10 @@ TEST_CASE("variants with series: variants_series.csv and one overlaid figure per
     CHECK(has_text(read_svg(run + "/figures/variants/wear.wear_volume.svg"), "1e-15"));
 }
 
-TEST_CASE("a grid sweep map: severe points marked and left out of the contours, a bisection's transition overlaid",
-          "[figures]") {
-    const std::string dir = fresh_directory("figures_map");
-    // flash temperature of a sphere on a flat (mu = 0.3), failed above 400 K (criterion.max_temperature)
-    json workflow = json::parse(R"({
+namespace {
+// flash temperature of a sphere on a flat (mu = 0.3), failed above 400 K (criterion.max_temperature)
+json flash_map_workflow() {
+    return json::parse(R"({
       "schema": "tribosim.workflow/1",
       "description": "Flash temperature map of a sphere on a flat",
       "parameters": {"load": 5.0, "speed": 1.0},
@@ -333,6 +332,14 @@ TEST_CASE("a grid sweep map: severe points marked and left out of the contours, 
       "loop": {"type": "single", "load": "$load"},
       "outputs": {"scalars": ["thermal.max_temperature", "blok.failed"], "units": {"thermal.max_temperature": "K"}}
     })");
+}
+
+}  // namespace
+
+TEST_CASE("a grid sweep map: severe points marked and left out of the contours, a bisection's transition overlaid",
+          "[figures]") {
+    const std::string dir = fresh_directory("figures_map");
+    json workflow = flash_map_workflow();
     json bisect = workflow;
     bisect["sweep"] = {
         {"bisect",
@@ -492,4 +499,48 @@ TEST_CASE("cycles.csv: one row per load cycle, values at the cycle's end and at 
     // no cycles program: no table
     load.kind = LoadProgram::Kind::constant;
     CHECK(tribosim::kernel::cycle_table(series, load).rows.empty());
+}
+
+TEST_CASE("a map with {\"bisect\": ...} as its transition runs that bisection first, in one job", "[figures]") {
+    const std::string dir = fresh_directory("figures_map_bisect");
+    json bisect = flash_map_workflow();
+    const json bisection = {
+        {"path", "parameters.speed"}, {"low", 0.25}, {"high", 8}, {"resolution", 0.05}, {"until", "blok.failed"}};
+    bisect["sweep"] = {{"bisect", bisection}, {"over", {{"parameters.load", {2, 10}}}}};
+    write_json_file(dir + "/bisect.json", bisect);
+    CliResult result =
+        run_tribosim("run " + shell_quote(dir + "/bisect.json") + " --quiet --out " + shell_quote(dir + "/bisect"));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+
+    json map = flash_map_workflow();
+    map["sweep"] = {{"grid", {{"parameters.load", {2, 10}}, {"parameters.speed", {0.5, 4}}}},
+                    {"map",
+                     {{"scalar", "thermal.max_temperature"},
+                      {"x", "parameters.speed"},
+                      {"y", "parameters.load"},
+                      {"failed", "blok.failed"},
+                      {"transition", {{"bisect", bisection}}}}}};
+    write_json_file(dir + "/map.json", map);
+    result = run_tribosim("validate " + shell_quote(dir + "/map.json"));
+    CHECK(result.exit_code == 0);
+    result = run_tribosim("run " + shell_quote(dir + "/map.json") + " --quiet --out " + shell_quote(dir + "/map"));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    // the same bisection as a run of its own: the same transition line
+    const Csv own = read_csv(dir + "/map/transition/transition.csv"),
+              separate = read_csv(dir + "/bisect/transition.csv");
+    REQUIRE(own.rows.size() == 2);
+    REQUIRE(separate.rows.size() == 2);
+    for (std::size_t r = 0; r < 2; ++r)
+        for (std::size_t c = 0; c < 4; ++c) CHECK(own.rows[r][c] == separate.rows[r][c]);  // load, transition, bracket
+    CHECK(fs::exists(dir + "/map/transition/figures/transition.svg"));
+    CHECK(read_svg(dir + "/map/figures/wear_map.svg").classes["transition"] == 1);
+
+    json wrong = map;
+    wrong["sweep"]["map"]["transition"] = {{"bisect", {{"path", "parameters.speed"}, {"low", 1}, {"high", 0.5}}}};
+    write_json_file(dir + "/wrong.json", wrong);
+    result = run_tribosim("validate " + shell_quote(dir + "/wrong.json"));
+    CHECK(result.exit_code == 2);
+    CHECK(result.output.find("sweep.map.transition.bisect") != std::string::npos);
 }
