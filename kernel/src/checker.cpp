@@ -69,14 +69,21 @@ std::optional<long long> check_integer(const json& value, const std::string& pat
         diagnostics.error(path, "must be an integer, not " + type_name(value));
         return std::nullopt;
     }
-    long long number = value.is_number_integer() ? value.get<long long>() : static_cast<long long>(value.get<double>());
-    if (auto problem =
-            range_problem(static_cast<double>(number), range.minimum, range.maximum, range.exclusive_minimum, "");
+    // the range is checked on the value as given, before any cast: 1e300 or 2^64 - 1 do not fit
+    // a long long, and casting them is undefined
+    const double as_double = value.get<double>();
+    if (auto problem = range_problem(as_double, range.minimum, range.maximum, range.exclusive_minimum, "");
         !problem.empty()) {
         diagnostics.error(path, problem);
         return std::nullopt;
     }
-    return number;
+    constexpr double kLongLongLimit = 9.2e18;  // below 2^63
+    if (!(std::abs(as_double) < kLongLongLimit) ||
+        (value.is_number_unsigned() && value.get<unsigned long long>() > 9200000000000000000ull)) {
+        diagnostics.error(path, "value " + format_number(as_double) + " is out of range for an integer");
+        return std::nullopt;
+    }
+    return value.is_number_integer() ? value.get<long long>() : static_cast<long long>(as_double);
 }
 
 std::optional<std::string> check_string(const json& value, const std::string& path,

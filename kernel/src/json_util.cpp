@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "diagnostics.hpp"
 
@@ -59,7 +62,10 @@ static std::size_t edit_distance(const std::string& a, const std::string& b) {
 std::vector<std::string> closest_names(const std::string& name, const std::vector<std::string>& candidates,
                                        std::size_t limit) {
     std::vector<std::pair<std::size_t, std::string>> scored;
+    // the edit distance costs |name| x |candidate|: no suggestion for names no one types
+    if (name.size() > limits::kMaxKeyLength) return {};
     for (const auto& candidate : candidates) {
+        if (candidate.size() > limits::kMaxKeyLength) continue;
         std::size_t distance = edit_distance(name, candidate);
         // a name that contains the query (or the part after the kind) is also close
         bool contains =
@@ -91,6 +97,9 @@ public:
     ExpressionParser(const std::string& text, const json& parameters) : text_(text), parameters_(parameters) {}
 
     double parse() {
+        if (text_.size() > limits::kMaxExpressionLength)
+            throw std::invalid_argument("expression of " + std::to_string(text_.size()) + " characters: at most " +
+                                        std::to_string(limits::kMaxExpressionLength));
         double value = sum();
         skip_space();
         if (position_ != text_.size()) fail("unexpected '" + text_.substr(position_, 1) + "'");
@@ -101,6 +110,18 @@ private:
     [[noreturn]] void fail(const std::string& message) const {
         throw std::invalid_argument("in expression '" + text_ + "': " + message);
     }
+    // Bounds the recursion of sum / power / unary: each nested (), sign or ^ is one level.
+    struct Nesting {
+        explicit Nesting(ExpressionParser& parser) : parser_(parser) {
+            if (++parser_.depth_ > limits::kMaxExpressionDepth)
+                parser_.fail("nested deeper than " + std::to_string(limits::kMaxExpressionDepth) +
+                             " levels (parentheses, signs, powers)");
+        }
+        ~Nesting() { --parser_.depth_; }
+        Nesting(const Nesting&) = delete;
+        Nesting& operator=(const Nesting&) = delete;
+        ExpressionParser& parser_;
+    };
     void skip_space() {
         while (position_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[position_]))) ++position_;
     }
@@ -113,6 +134,7 @@ private:
         return false;
     }
     double sum() {
+        Nesting nesting(*this);
         double value = product();
         for (;;) {
             if (accept('+'))
@@ -135,14 +157,45 @@ private:
         }
     }
     double power() {
+        Nesting nesting(*this);
         double base = unary();
         if (accept('^')) return std::pow(base, power());  // right associative
         return base;
     }
     double unary() {
+        Nesting nesting(*this);
         if (accept('-')) return -unary();
         if (accept('+')) return unary();
         return primary();
+    }
+    bool is_digit(std::size_t at) const {
+        return at < text_.size() && std::isdigit(static_cast<unsigned char>(text_[at]));
+    }
+    // A decimal number: digits [. digits] [e|E [+|-] digits]. Scanned by hand because strtod
+    // also takes hexadecimal (0x10), inf and nan.
+    double number() {
+        const std::size_t start = position_;
+        std::size_t end = start, digits = 0;
+        for (; is_digit(end); ++end) ++digits;
+        if (end < text_.size() && text_[end] == '.')
+            for (++end; is_digit(end); ++end) ++digits;
+        if (digits == 0) fail("bad number '" + text_.substr(start, end - start) + "'");
+        if (end < text_.size() && (text_[end] == 'e' || text_[end] == 'E')) {
+            std::size_t exponent = end + 1;
+            if (exponent < text_.size() && (text_[exponent] == '+' || text_[exponent] == '-')) ++exponent;
+            if (!is_digit(exponent)) fail("bad exponent in '" + text_.substr(start, exponent - start + 1) + "'");
+            for (end = exponent; is_digit(end); ++end) {
+            }
+        }
+        if (end < text_.size() && (std::isalpha(static_cast<unsigned char>(text_[end])) || text_[end] == '_'))
+            fail("bad number '" + text_.substr(start, end - start + 1) +
+                 "...' (decimal numbers only, e.g. 16 or 1.6e1)");
+        const std::string token = text_.substr(start, end - start);
+        errno = 0;
+        const double value = std::strtod(token.c_str(), nullptr);
+        if (errno == ERANGE && std::isinf(value)) fail("number " + token + " overflows a double");
+        position_ = end;
+        return value;
     }
     std::string identifier() {
         std::size_t start = position_;
@@ -166,15 +219,7 @@ private:
             if (!value.is_number()) fail("parameter '" + name + "' is not a number");
             return value.get<double>();
         }
-        if (position_ < text_.size() &&
-            (std::isdigit(static_cast<unsigned char>(text_[position_])) || text_[position_] == '.')) {
-            const char* begin = text_.c_str() + position_;
-            char* end = nullptr;
-            double value = std::strtod(begin, &end);
-            if (end == begin) fail("bad number");
-            position_ += static_cast<std::size_t>(end - begin);
-            return value;
-        }
+        if (position_ < text_.size() && (is_digit(position_) || text_[position_] == '.')) return number();
         std::string name = identifier();
         if (name == "pi") return std::numbers::pi;
         if (name.empty())
@@ -194,6 +239,7 @@ private:
     const std::string& text_;
     const json& parameters_;
     std::size_t position_ = 0;
+    std::size_t depth_ = 0;
 };
 
 }  // namespace
@@ -269,7 +315,7 @@ void set_path(json& root, const std::string& path, const json& value) {
 json parse_value(const std::string& text) {
     try {
         return json::parse(text);
-    } catch (const json::parse_error&) {
+    } catch (const json::exception&) {
         return json(text);
     }
 }
@@ -278,6 +324,153 @@ std::string type_name(const json& value) {
     if (value.is_number_integer()) return "integer";
     if (value.is_number()) return "number";
     return value.type_name();
+}
+
+bool is_identifier(const std::string& name, bool capitals) {
+    if (name.empty() || name.size() > limits::kMaxNameLength) return false;
+    auto letter = [&](char c) { return (c >= 'a' && c <= 'z') || (capitals && c >= 'A' && c <= 'Z'); };
+    if (!letter(name[0])) return false;
+    return std::all_of(name.begin() + 1, name.end(),
+                       [&](char c) { return letter(c) || (c >= '0' && c <= '9') || c == '_'; });
+}
+
+namespace {
+
+// One pass over a JSON text that checks what nlohmann's parser would accept without bound:
+// depth, keys per object and their length, duplicate keys (the parser keeps the last one
+// silently), numbers beyond the range of a double. It follows the structure only; syntax
+// errors are left to the parser.
+class JsonPrescan {
+public:
+    JsonPrescan(const std::string& text, const std::string& label) : text_(text), label_(label) {}
+
+    void run() {
+        for (std::size_t i = 0; i < text_.size();) {
+            const char c = text_[i];
+            if (c == '{' || c == '[') {
+                if (frames_.size() >= limits::kMaxJsonDepth)
+                    fail(i, "nested deeper than " + std::to_string(limits::kMaxJsonDepth) + " arrays and objects");
+                frames_.push_back({c == '{', {}, "", 0});
+                expect_key_ = c == '{';
+                ++i;
+            } else if (c == '}' || c == ']') {
+                if (!frames_.empty()) frames_.pop_back();
+                expect_key_ = false;
+                ++i;
+            } else if (c == ',') {
+                if (!frames_.empty()) {
+                    if (frames_.back().object)
+                        expect_key_ = true;
+                    else
+                        ++frames_.back().index;
+                }
+                ++i;
+            } else if (c == '"') {
+                i = string_token(i);
+            } else if (c == '-' || (c >= '0' && c <= '9')) {
+                i = number_token(i);
+            } else {
+                ++i;
+            }
+        }
+    }
+
+private:
+    struct Frame {
+        bool object;
+        std::unordered_map<std::string, std::size_t> keys;  // key -> byte offset of its first use
+        std::string key;                                    // current key (objects)
+        std::size_t index;                                  // current element (arrays)
+    };
+
+    [[noreturn]] void fail(std::size_t offset, const std::string& message) const {
+        auto [line, column] = line_and_column(text_, offset);
+        throw WorkflowError(
+            label_, {{"line " + std::to_string(line) + ", column " + std::to_string(column), message + where()}});
+    }
+    // " at 'a.b.0'" for messages; long paths are cut.
+    std::string where() const {
+        std::string path;
+        for (const auto& frame : frames_) {
+            std::string part = frame.object ? frame.key : std::to_string(frame.index);
+            if (frame.object && frame.key.empty()) break;
+            path += (path.empty() ? "" : ".") + part;
+            if (path.size() > 120) return " at '" + path.substr(0, 120) + "...'";
+        }
+        return path.empty() ? "" : " at '" + path + "'";
+    }
+
+    std::size_t string_token(std::size_t start) {
+        std::size_t i = start + 1;
+        bool escaped = false;
+        while (i < text_.size() && text_[i] != '"') i += text_[i] == '\\' ? (escaped = true, 2) : 1;
+        const std::size_t end = std::min(i, text_.size());
+        if (expect_key_ && !frames_.empty() && frames_.back().object) {
+            expect_key_ = false;
+            std::string key = text_.substr(start + 1, end - start - 1);
+            if (escaped) {
+                try {
+                    key = nlohmann::json::parse(text_.substr(start, end - start + 1)).get<std::string>();
+                } catch (const nlohmann::json::exception&) {
+                    // a bad escape: the parser reports it
+                }
+            }
+            Frame& frame = frames_.back();
+            frame.key.clear();  // the path of a message names the object, not the refused key
+            if (key.size() > limits::kMaxKeyLength)
+                fail(start, "a key of " + std::to_string(key.size()) + " characters (at most " +
+                                std::to_string(limits::kMaxKeyLength) + ")");
+            if (auto it = frame.keys.find(key); it != frame.keys.end())
+                fail(start, "duplicate key '" + key + "' (first given at line " +
+                                std::to_string(line_and_column(text_, it->second).first) + ")");
+            if (frame.keys.size() >= limits::kMaxObjectKeys)
+                fail(start, "an object of more than " + std::to_string(limits::kMaxObjectKeys) + " keys");
+            frame.keys.emplace(key, start);
+            frame.key = std::move(key);
+        }
+        return end + 1;
+    }
+
+    std::size_t number_token(std::size_t start) {
+        std::size_t end = start;
+        while (end < text_.size() && (std::isdigit(static_cast<unsigned char>(text_[end])) || text_[end] == '.' ||
+                                      text_[end] == 'e' || text_[end] == 'E' || text_[end] == '+' || text_[end] == '-'))
+            ++end;
+        const std::string token = text_.substr(start, std::min<std::size_t>(end - start, 400));
+        errno = 0;
+        const double value = std::strtod(token.c_str(), nullptr);
+        if (errno == ERANGE && std::isinf(value))
+            fail(start, "the number " + token.substr(0, 40) + " overflows a double (largest about 1.8e308)");
+        return end;
+    }
+
+    const std::string& text_;
+    const std::string& label_;
+    std::vector<Frame> frames_;
+    bool expect_key_ = false;
+};
+
+}  // namespace
+
+void check_json_text(const std::string& text, const std::string& label) {
+    JsonPrescan(text, label).run();
+}
+
+json parse_json_document(const std::string& text, const std::string& label) {
+    JsonPrescan(text, label).run();
+    try {
+        return json::parse(text);
+    } catch (const json::exception& error) {
+        std::size_t byte = 0;
+        if (const auto* parse_error = dynamic_cast<const json::parse_error*>(&error)) byte = parse_error->byte;
+        auto [line, column] = line_and_column(text, byte == 0 ? 0 : byte - 1);
+        std::string message = error.what();
+        auto pos = message.find("syntax error");
+        if (pos == std::string::npos) pos = message.find("] ");
+        if (pos != std::string::npos) message = message.substr(pos == message.find("] ") ? pos + 2 : pos);
+        throw WorkflowError(label, {{"line " + std::to_string(line) + ", column " + std::to_string(column),
+                                     "invalid JSON: " + message}});
+    }
 }
 
 }  // namespace tribosim::kernel

@@ -109,7 +109,10 @@ ParamValue check_param(const ParamSpec& spec, const json& value, const std::stri
             fs::path file = value.get<std::string>();
             if (file.is_relative()) file = workflow.directory() / file;
             std::error_code error;
-            if (!fs::is_regular_file(file, error)) return fail("file not found: " + file.string());
+            if (!fs::exists(file, error)) return fail("file not found: " + file.string());
+            // a FIFO would block the reader, a device never ends
+            if (!fs::is_regular_file(file, error))
+                return fail("not a regular file (a directory, FIFO or device): " + file.string());
             return file.lexically_normal().string();
         }
     }
@@ -429,6 +432,7 @@ private:
         for (const auto& name : wf().outputs.scalars) want_scalar(name, "outputs.scalars");
         for (const auto& name : wf().outputs.series) want_scalar(name, "outputs.series");
         for (const auto& name : extra_needed_scalars) want_scalar(name, "sweep");
+        check_bisection_until();
         for (const auto& field : wf().outputs.fields) {
             auto producers = producers_of(field.name);
             if (producers.empty()) {
@@ -441,6 +445,27 @@ private:
             wanted_nodes.insert(wanted_nodes.end(), producers.begin(), producers.end());
         }
         return wanted_nodes;
+    }
+
+    // A bisection stops on a criterion's verdict: plugins declare no scalars, but every
+    // criterion writes `failed` (0/1) and `margin` (kinds.hpp), so `until` is checked here,
+    // before any point runs, rather than found missing after the first evaluation.
+    void check_bisection_until() {
+        const json& sweep = wf().sweep;
+        if (!sweep.is_object() || !sweep.contains("bisect") || !sweep["bisect"].is_object()) return;
+        const json* until = find_path(sweep, "bisect.until");
+        if (!until || !until->is_string()) return;
+        const std::string name = until->get<std::string>();
+        const auto dot = name.find('.');
+        if (dot == std::string::npos || !model_->has_node(name.substr(0, dot))) return;  // reported above
+        const ModelNode& node = model_->node(name.substr(0, dot));
+        if (node.kind != "criterion")
+            diagnostics_.error("sweep.bisect.until", "'" + name + "': node '" + node.spec.id + "' is a " + node.kind +
+                                                         " node; a bisection stops on a criterion's 'failed' scalar");
+        else if (name.substr(dot + 1) != "failed")
+            diagnostics_.error("sweep.bisect.until", "'" + name + "' is not a verdict; use '" + node.spec.id +
+                                                         ".failed' (0 passed, 1 failed)" +
+                                                         suggestion(name.substr(dot + 1), {"failed"}));
     }
 
     static Unit unit_of(const ModelNode& node) {

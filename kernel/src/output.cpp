@@ -169,10 +169,10 @@ SeriesTable cycle_table(const SeriesTable& series, const LoadProgram& load) {
         }
         const auto& end = series.rows[last];
         const bool complete = std::abs(end[static_cast<std::size_t>(time)] / load.period - cycle) <= 1e-9 * cycle;
-        std::vector<double> row{cycle, complete ? 1.0 : 0.0, static_cast<double>(last - first + 1),
-                                series.rows[peak][static_cast<std::size_t>(load_column)],
-                                increment >= 0 ? series.rows[peak][static_cast<std::size_t>(increment)]
-                                               : static_cast<double>(peak)};
+        std::vector<double> row{
+            cycle, complete ? 1.0 : 0.0, static_cast<double>(last - first + 1),
+            series.rows[peak][static_cast<std::size_t>(load_column)],
+            increment >= 0 ? series.rows[peak][static_cast<std::size_t>(increment)] : static_cast<double>(peak)};
         for (int c : scalars) row.push_back(end[static_cast<std::size_t>(c)]);
         for (int c : scalars) row.push_back(series.rows[peak][static_cast<std::size_t>(c)]);
         table.rows.push_back(std::move(row));
@@ -227,7 +227,44 @@ json versions_json(const Model& model) {
     return versions;
 }
 
+namespace {
+
+// A scalar that is NaN or infinite is a fault of the computation (or of an input no check
+// caught): the run ends with an error naming the node and scalar instead of writing null.
+void check_scalars_finite(const RunResult& result) {
+    for (const auto& [name, value] : result.scalars)
+        if (!std::isfinite(value))
+            throw std::runtime_error("scalar '" + name + "' of node '" + name.substr(0, name.find('.')) + "' is " +
+                                     (std::isnan(value) ? "NaN" : "infinite") +
+                                     "; the run is not reported as complete");
+}
+
+// A requested scalar (not a wildcard) that its node, having run, never set: a misspelt name.
+void check_requested_scalars(const Model& model, const RunResult& result) {
+    if (result.status != RunStatus::ok) return;  // a run that stopped early may lack later scalars
+    const auto& outputs = model.workflow.outputs;
+    for (const auto& [list, key] :
+         {std::pair{&outputs.scalars, "outputs.scalars"}, {&outputs.series, "outputs.series"}}) {
+        for (const auto& name : *list) {
+            const auto dot = name.find('.');
+            if (dot == std::string::npos || name.substr(dot + 1) == "*" || result.scalars.count(name)) continue;
+            const std::string id = name.substr(0, dot);
+            auto stats = result.node_stats.find(id);
+            if (stats == result.node_stats.end() || stats->second.runs == 0) continue;  // skipped: nothing set
+            std::vector<std::string> produced;
+            for (const auto& [scalar, value] : result.scalars)
+                if (scalar.rfind(id + ".", 0) == 0) produced.push_back(scalar);
+            throw InputError(key, "node '" + id + "' produces no scalar '" + name.substr(dot + 1) + "'" +
+                                      suggestion(name, produced));
+        }
+    }
+}
+
+}  // namespace
+
 json summary_json(const Model& model, const RunResult& result) {
+    check_scalars_finite(result);
+    check_requested_scalars(model, result);
     json summary = json::object();
     summary["status"] = std::string(to_string(result.status));
     if (!result.message.empty()) summary["message"] = result.message;

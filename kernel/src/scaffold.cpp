@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <regex>
 
+#include "json_util.hpp"
 #include "output.hpp"
 #include "tribosim/errors.hpp"
 #include "tribosim/kinds.hpp"
@@ -23,8 +23,9 @@ int scaffold_plugin(const std::string& kind, const std::string& name, const std:
         throw InputError("new-plugin",
                          "KIND must be one of surface, contact, stress, thermal, friction, wear, "
                          "criterion (service kinds: write them by hand from kinds.hpp)");
-    if (!std::regex_match(name, std::regex("[a-z][a-z0-9_]*")))
-        throw InputError("new-plugin", "NAME must match [a-z][a-z0-9_]*");
+    if (!is_identifier(name))
+        throw InputError("new-plugin", "NAME must match [a-z][a-z0-9_]* and have at most " +
+                                           std::to_string(limits::kMaxNameLength) + " characters");
     const std::string full = kind + "." + name;
     fs::path root = directory.empty() ? fs::path(name) : fs::path(directory);
     if (fs::exists(root)) throw InputError(root.string(), "exists already; not overwritten");

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "checker.hpp"
@@ -44,7 +43,9 @@ Override parse_override(const std::string& text) {
     auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0)
         throw InputError("--set " + text, "expected PATH=VALUE, e.g. parameters.load=600");
-    return {text.substr(0, eq), parse_value(text.substr(eq + 1))};
+    const std::string path = text.substr(0, eq), value = text.substr(eq + 1);
+    check_json_text(value, "--set " + path);  // depth, duplicate keys, numbers beyond a double
+    return {path, parse_value(value)};
 }
 
 namespace {
@@ -79,9 +80,18 @@ void substitute(json& value, const json& parameters, const std::string& path, Di
 }
 
 bool valid_identifier(const std::string& id) {
-    static const std::regex pattern("[a-z][a-z0-9_]*");
-    return std::regex_match(id, pattern);
+    return is_identifier(id);
 }
+
+// " (at most 64 characters)" when the name is too long for an identifier, else "".
+std::string length_note(const std::string& name) {
+    return name.size() > limits::kMaxNameLength ? " (at most " + std::to_string(limits::kMaxNameLength) +
+                                                      " characters; this one has " + std::to_string(name.size()) + ")"
+                                                : "";
+}
+
+// Grid spacing and size: a picometre (below any atomic spacing) to a kilometre.
+constexpr double kMinimumLength = 1e-12, kMaximumLength = 1e3;
 
 std::optional<std::pair<double, double>> number_pair(const ObjectChecker& checker, const std::string& key,
                                                      Diagnostics& diagnostics, bool positive) {
@@ -96,6 +106,12 @@ std::optional<std::pair<double, double>> number_pair(const ObjectChecker& checke
         diagnostics.error(checker.path(key), "both values must be positive");
         return std::nullopt;
     }
+    // 1e-300 m would pass as positive and make the influence coefficients infinite
+    if (positive && !(a >= kMinimumLength && b >= kMinimumLength && a <= kMaximumLength && b <= kMaximumLength)) {
+        diagnostics.error(checker.path(key), "values must lie in " + format_number(kMinimumLength) + " .. " +
+                                                 format_number(kMaximumLength) + " m");
+        return std::nullopt;
+    }
     return std::make_pair(a, b);
 }
 
@@ -106,12 +122,20 @@ void read_grid(const json& value, Grid& grid, Diagnostics& diagnostics) {
         bool good = points->is_array() && points->size() == 2;
         for (std::size_t i = 0; good && i < 2; ++i)
             good = (*points)[i].is_number_integer() && (*points)[i].get<long long>() >= 1 &&
-                   (*points)[i].get<long long>() <= 16384;
-        if (good) {
+                   (*points)[i].get<long long>() <= limits::kMaxGridAxisPoints;
+        if (!good) {
+            diagnostics.error("scene.grid.points",
+                              "must be two integers [nx, ny] in 1 .. " + std::to_string(limits::kMaxGridAxisPoints));
+        } else if (const long long total = (*points)[0].get<long long>() * (*points)[1].get<long long>();
+                   total > limits::kMaxGridPoints) {
+            // refused before any field is allocated: a field takes 8 bytes a point, the padded
+            // transforms of a non-periodic contact about 64 (docs/workflows.md, Limits)
+            diagnostics.error("scene.grid.points", "a grid of " + std::to_string(total) + " points; at most " +
+                                                       std::to_string(limits::kMaxGridPoints) +
+                                                       " (2048 x 2048, about 1.5 GB of fields and transforms)");
+        } else {
             grid.nx = (*points)[0].get<int>();
             grid.ny = (*points)[1].get<int>();
-        } else {
-            diagnostics.error("scene.grid.points", "must be two integers [nx, ny] in 1 .. 16384");
         }
     } else {
         checker.missing("points");
@@ -126,6 +150,8 @@ void read_grid(const json& value, Grid& grid, Diagnostics& diagnostics) {
     } else if (size && grid.nx > 0 && grid.ny > 0) {
         grid.dx = size->first / grid.nx;
         grid.dy = size->second / grid.ny;
+        if (grid.dx < kMinimumLength || grid.dy < kMinimumLength)
+            diagnostics.error("scene.grid.size", "gives a spacing below " + format_number(kMinimumLength) + " m");
     } else if (!checker.has("spacing") && !checker.has("size")) {
         diagnostics.error("scene.grid", "give 'spacing' (m) or 'size' (m)");
     }
@@ -187,7 +213,8 @@ void read_scene(const json& value, Scene& scene, Diagnostics& diagnostics) {
         std::string path = "scene.bodies." + name;
         Body& body = scene.bodies[index++];
         body.name = name;
-        if (!valid_identifier(name)) diagnostics.error(path, "body names must match [a-z][a-z0-9_]*");
+        if (!valid_identifier(name))
+            diagnostics.error(path, "body names must match [a-z][a-z0-9_]*" + length_note(name));
         ObjectChecker body_checker(item, path, diagnostics, {"material", "speed", "bulk_temperature"});
         if (!body_checker.ok()) continue;
         std::vector<std::string> names;
@@ -421,16 +448,45 @@ void check_sweep(const json& sweep, Diagnostics& diagnostics) {
             if (!values.is_array() || values.empty())
                 diagnostics.error(join_path(path, key), "must be a non-empty list of values");
     };
-    if (const json* grid = checker.get("grid")) check_values(*grid, "sweep.grid");
+    // points of a grid (or lines of a bisection): the product of the list lengths, refused
+    // before any point is expanded
+    auto count_points = [&](const json* object, const std::string& path) {
+        if (!object || !object->is_object()) return;
+        long long count = 1;
+        for (const auto& [key, values] : object->items()) {
+            if (!values.is_array() || values.empty()) return;
+            count = std::min<long long>(count * static_cast<long long>(values.size()), limits::kMaxSweepPoints + 1);
+        }
+        if (count > limits::kMaxSweepPoints)
+            diagnostics.error(path, "more than " + std::to_string(limits::kMaxSweepPoints) +
+                                        " points (the product of the list lengths)");
+    };
+    if (const json* grid = checker.get("grid")) {
+        check_values(*grid, "sweep.grid");
+        count_points(grid, "sweep.grid");
+    }
     if (const json* bisect = checker.get("bisect")) {
         ObjectChecker b(*bisect, "sweep.bisect", diagnostics, {"path", "low", "high", "resolution", "until"});
         b.string("path", true);
         auto low = b.number("low", true, "");
         auto high = b.number("high", true, "");
-        b.number("resolution", true, "", 0.0, std::numeric_limits<double>::infinity(), true);
+        auto resolution = b.number("resolution", true, "", 0.0, std::numeric_limits<double>::infinity(), true);
         b.string("until", true);
-        if (low && high && !(*low < *high)) diagnostics.error("sweep.bisect", "'low' must be below 'high'");
+        if (low && high && !(*low < *high)) {
+            diagnostics.error("sweep.bisect", "'low' must be below 'high'");
+        } else if (low && high && resolution) {
+            // the bracket shrinks by halving; below a few spacings of the doubles at its ends the
+            // midpoint equals an end and the bisection would never stop
+            const double largest = std::max(std::abs(*low), std::abs(*high));
+            const double spacing = std::nextafter(largest, std::numeric_limits<double>::infinity()) - largest;
+            if (!(*resolution >= 4.0 * spacing))
+                diagnostics.error("sweep.bisect.resolution",
+                                  "value " + format_number(*resolution) +
+                                      " is below 4 spacings of the doubles in the bracket (" +
+                                      format_number(4.0 * spacing) + "); the bisection could not reach it");
+        }
     }
+    if (const json* over = checker.get("over")) count_points(over, "sweep.over");
     if (const json* over = checker.get("over")) check_values(*over, "sweep.over");
     if (checker.has("over") && checker.has("grid")) diagnostics.error("sweep.over", "only with 'bisect'");
     if (const json* map = checker.get("map")) check_map(*map, checker.get("grid"), diagnostics);
@@ -467,7 +523,8 @@ void check_variants(const json& variants, Diagnostics& diagnostics) {
         return;
     }
     for (const auto& [name, sets] : variants.items()) {
-        if (!valid_identifier(name)) diagnostics.error("variants." + name, "variant names must match [a-z][a-z0-9_]*");
+        if (!valid_identifier(name))
+            diagnostics.error("variants." + name, "variant names must match [a-z][a-z0-9_]*" + length_note(name));
         if (name == "base")
             diagnostics.error("variants.base", "'base' is the workflow as written; choose another name");
         if (!sets.is_object()) diagnostics.error("variants." + name, "must be an object of {path: value}");
@@ -525,8 +582,9 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
         } else {
             for (const auto& [name, item] : raw["parameters"].items()) {
                 // capitals allowed: a parameter may carry a symbol's name (swift_B)
-                if (!std::regex_match(name, std::regex("[A-Za-z][A-Za-z0-9_]*")))
-                    diagnostics.error("parameters." + name, "parameter names must match [A-Za-z][A-Za-z0-9_]*");
+                if (!is_identifier(name, true))
+                    diagnostics.error("parameters." + name,
+                                      "parameter names must match [A-Za-z][A-Za-z0-9_]*" + length_note(name));
                 json value = item;
                 substitute(value, parameters, "parameters." + name, diagnostics);
                 parameters[name] = value;
@@ -547,12 +605,14 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
     if (const json* nodes = find_path(resolved, "nodes"); nodes && nodes->is_object() && !nodes->empty()) {
         for (const auto& [id, item] : nodes->items()) {
             std::string path = "nodes." + id;
-            if (!valid_identifier(id)) diagnostics.error(path, "node ids must match [a-z][a-z0-9_]*");
+            if (!valid_identifier(id)) diagnostics.error(path, "node ids must match [a-z][a-z0-9_]*" + length_note(id));
             ObjectChecker checker(item, path, diagnostics, {"plugin", "params", "description"});
             if (!checker.ok()) continue;
             NodeSpec spec;
             spec.id = id;
             spec.plugin = checker.string("plugin", true).value_or("");
+            if (checker.has("plugin") && item["plugin"].is_string() && spec.plugin.empty())
+                diagnostics.error(path + ".plugin", "is empty: name a plugin, e.g. \"contact.polonsky_keer\"");
             checker.string("description", false);
             spec.params = item.contains("params") ? item["params"] : json::object();
             if (!spec.params.is_object()) {
@@ -596,22 +656,29 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
 
 Workflow read_workflow(const fs::path& file, const std::vector<Override>& overrides) {
     const std::string label = file.string();
+    // a FIFO would block the open, a device never ends: regular files only, checked by stat
+    std::error_code error;
+    const auto status = fs::status(file, error);
+    if (error || !fs::exists(status)) throw WorkflowError(label, {{"", "cannot open the workflow file: no such file"}});
+    if (!fs::is_regular_file(status))
+        throw WorkflowError(label, {{"", std::string("is ") +
+                                             (fs::is_directory(status) ? "a directory"
+                                              : fs::is_fifo(status)    ? "a FIFO"
+                                                                       : "not a regular file (a device or socket)") +
+                                             "; a workflow is a regular JSON file"}});
+    const auto bytes = fs::file_size(file, error);
+    if (!error && bytes > limits::kMaxWorkflowBytes)
+        throw WorkflowError(label, {{"", "file of " + std::to_string(bytes) + " bytes; a workflow has at most " +
+                                             std::to_string(limits::kMaxWorkflowBytes) + " bytes"}});
     std::ifstream stream(file, std::ios::binary);
     if (!stream) throw WorkflowError(label, {{"", "cannot open the workflow file"}});
     std::stringstream buffer;
     buffer << stream.rdbuf();
     const std::string text = buffer.str();
-    json raw;
-    try {
-        raw = json::parse(text);
-    } catch (const json::parse_error& error) {
-        auto [line, column] = line_and_column(text, error.byte == 0 ? 0 : error.byte - 1);
-        std::string message = error.what();
-        auto pos = message.find("syntax error");
-        if (pos != std::string::npos) message = message.substr(pos);
-        throw WorkflowError(label, {{"line " + std::to_string(line) + ", column " + std::to_string(column),
-                                     "invalid JSON: " + message}});
-    }
+    if (text.size() > limits::kMaxWorkflowBytes)
+        throw WorkflowError(label, {{"", "more than " + std::to_string(limits::kMaxWorkflowBytes) +
+                                             " bytes; a workflow has at most that"}});
+    json raw = parse_json_document(text, label);
     return build_workflow(file, std::move(raw), overrides);
 }
 

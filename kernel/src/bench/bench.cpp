@@ -1,8 +1,12 @@
 #include "bench.hpp"
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
+
+#include "tribosim/errors.hpp"
 
 namespace tribosim::bench {
 
@@ -13,7 +17,8 @@ Options::Options(const std::vector<std::string>& args) {
             values_["help"] = "";
             continue;
         }
-        if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + arg + "'");
+        if (arg.rfind("--", 0) != 0)
+            throw InputError("bench", "unexpected argument '" + arg + "' (options are --name value)");
         std::string name = arg.substr(2);
         auto eq = name.find('=');
         if (eq != std::string::npos) {
@@ -26,14 +31,29 @@ Options::Options(const std::vector<std::string>& args) {
     }
 }
 
+// The whole text must be the number: std::stoll("12abc") would read 12, "abc" throws a bare
+// "stoll"; both are bad input naming the option.
 long long Options::integer(const std::string& name, long long fallback) const {
     auto it = values_.find(name);
-    return it == values_.end() ? fallback : std::stoll(it->second);
+    if (it == values_.end()) return fallback;
+    const std::string& text = it->second;
+    long long value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || error == std::errc::result_out_of_range || error != std::errc() ||
+        end != text.data() + text.size())
+        throw InputError("--" + name, "'" + text + "' is not an integer");
+    return value;
 }
 
 double Options::number(const std::string& name, double fallback) const {
     auto it = values_.find(name);
-    return it == values_.end() ? fallback : std::stod(it->second);
+    if (it == values_.end()) return fallback;
+    const std::string& text = it->second;
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+        throw InputError("--" + name, "'" + text + "' is not a finite number");
+    return value;
 }
 
 std::string Options::text(const std::string& name, const std::string& fallback) const {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string_view>
@@ -67,6 +68,10 @@ void parse_line(const std::string& text, const std::string& path, int line_numbe
 // Calls `row(line_number, values)` for every data line.
 template <class RowHandler>
 void for_each_data_line(const std::string& path, const TextOptions& options, RowHandler row) {
+    std::error_code status_error;  // a FIFO blocks the open, a device never ends
+    const auto status = std::filesystem::status(path, status_error);
+    if (!status_error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw InputError(path, "not a regular file (a directory, FIFO or device)");
     std::ifstream file(path);
     if (!file) throw InputError(path, "cannot open file");
     std::string text;
@@ -150,6 +155,15 @@ GriddedPoints read_xyz(const std::string& path, const TextOptions& options) {
     };
     const Axis x_axis = axis_of([](const Point& p) { return p.x; }, "x");
     const Axis y_axis = axis_of([](const Point& p) { return p.y; }, "y");
+    // every grid point appears once, so the grid has exactly as many points as the file; checked
+    // before the grid is allocated (scattered points would make a grid of count_x * count_y)
+    if (static_cast<std::size_t>(x_axis.count) * static_cast<std::size_t>(y_axis.count) != points.size())
+        throw InputError(
+            path, std::to_string(points.size()) +
+                      " points do not form a regular grid: " + std::to_string(x_axis.count) + " distinct x and " +
+                      std::to_string(y_axis.count) + " distinct y would need " +
+                      std::to_string(static_cast<std::size_t>(x_axis.count) * static_cast<std::size_t>(y_axis.count)) +
+                      " points");
     GriddedPoints result;
     result.dx = x_axis.spacing;
     result.dy = y_axis.spacing;

@@ -1,8 +1,10 @@
 #include "tribosim/numerics/npy.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -51,6 +53,8 @@ std::vector<std::size_t> parse_shape(const std::string& text, const std::string&
         const std::string digits = item.substr(first, last - first + 1);
         if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
             throw InputError(path, "npy shape '(" + text + ")' is not a tuple of integers");
+        if (digits.size() > 18)  // above 10^18: more than any file holds, and stoull could overflow
+            throw InputError(path, "npy shape '(" + text + ")': extent " + digits + " is too large");
         shape.push_back(static_cast<std::size_t>(std::stoull(digits)));
     }
     return shape;
@@ -62,6 +66,19 @@ std::size_t product(const std::vector<std::size_t>& shape) {
     return count;
 }
 
+// The element count of `shape`, refused when it exceeds kMaxNpyElements (checked factor by
+// factor, so that a product that would wrap around is refused as well).
+std::size_t checked_count(const std::vector<std::size_t>& shape, const std::string& path) {
+    std::size_t count = 1;
+    for (auto extent : shape) {
+        if (extent != 0 && count > kMaxNpyElements / extent)
+            throw InputError(path, "npy shape declares more than " + std::to_string(kMaxNpyElements) +
+                                       " elements; refused before reading");
+        count *= extent;
+    }
+    return count;
+}
+
 }  // namespace
 
 std::size_t NpyArray::size() const {
@@ -69,8 +86,15 @@ std::size_t NpyArray::size() const {
 }
 
 NpyArray read_npy(const std::string& path) {
+    std::error_code status_error;
+    const auto status = std::filesystem::status(path, status_error);
+    if (!status_error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw InputError(path, "not a regular file (a directory, FIFO or device)");
     std::ifstream file(path, std::ios::binary);
     if (!file) throw InputError(path, "cannot open file");
+    file.seekg(0, std::ios::end);
+    const auto file_bytes = static_cast<std::size_t>(std::max<std::streamoff>(0, file.tellg()));
+    file.seekg(0, std::ios::beg);
     char magic[6] = {};
     unsigned char version[2] = {};
     file.read(magic, 6);
@@ -89,6 +113,9 @@ NpyArray read_npy(const std::string& path) {
         throw InputError(
             path, "unsupported .npy format version " + std::to_string(version[0]) + "." + std::to_string(version[1]));
     }
+    if (header_length > kMaxNpyHeaderBytes || header_length > file_bytes)
+        throw InputError(path, "npy header of " + std::to_string(header_length) + " bytes (at most " +
+                                   std::to_string(kMaxNpyHeaderBytes) + ", and within the file)");
     std::string header(header_length, '\0');
     file.read(header.data(), header_length);
     if (!file) throw InputError(path, "truncated .npy header");
@@ -114,7 +141,12 @@ NpyArray read_npy(const std::string& path) {
     else if (order != "False")
         throw InputError(path, "npy header: fortran_order is '" + order + "'");
 
-    const std::size_t count = array.size();
+    const std::size_t count = checked_count(array.shape, path);
+    const auto data_start = static_cast<std::size_t>(file.tellg());
+    const std::size_t available = file_bytes > data_start ? file_bytes - data_start : 0;
+    if (count * item_size > available)
+        throw InputError(path, "file truncated: shape needs " + std::to_string(count) + " values, found " +
+                                   std::to_string(available / item_size));
     std::vector<char> bytes(count * item_size);
     file.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (static_cast<std::size_t>(file.gcount()) != bytes.size())

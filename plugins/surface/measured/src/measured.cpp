@@ -94,6 +94,11 @@ public:
             pixel_y = pixel.back();
         }
         height *= params.number("height_unit") * (params.boolean("invert") ? -1.0 : 1.0);
+        // a finite file times a huge height_unit can overflow: refused here, not written as inf
+        if (!height.allFinite())
+            throw ParameterError("height_unit", "heights of " + path + " times " +
+                                                    std::to_string(params.number("height_unit")) +
+                                                    " m overflow a double; check the unit");
 
         // 2. crop (measurement pixels)
         height = crop(height, params, pixel_x, pixel_y);
@@ -120,9 +125,18 @@ public:
 
         // 5. place the grid window on the surface
         const auto offset = placement(params, "offset");
-        const int shift_i = static_cast<int>(std::lround(offset.centre_x / grid.dx));
-        const int shift_j = static_cast<int>(std::lround(offset.centre_y / grid.dy));
         const auto mx = static_cast<int>(height.rows()), my = static_cast<int>(height.cols());
+        // the shift in cells is cast to int: beyond the surface it is refused with its range
+        // before the cast (it could not fit anyway, and a huge offset overflows int)
+        const double shift_x = offset.centre_x / grid.dx, shift_y = offset.centre_y / grid.dy;
+        if (!(std::abs(shift_x) <= mx) || !(std::abs(shift_y) <= my)) {
+            std::ostringstream message;
+            message << "[" << offset.centre_x << ", " << offset.centre_y << "] m places the grid off the surface: "
+                    << "each component within +-" << mx * grid.dx << " m (x) and +-" << my * grid.dy << " m (y)";
+            throw ParameterError("offset", message.str());
+        }
+        const int shift_i = static_cast<int>(std::lround(shift_x));
+        const int shift_j = static_cast<int>(std::lround(shift_y));
         const int start_i = (mx - grid.nx) / 2 + shift_i, start_j = (my - grid.ny) / 2 + shift_j;
         const bool fits = start_i >= 0 && start_j >= 0 && start_i + grid.nx <= mx && start_j + grid.ny <= my;
         if (!fits && !params.boolean("tiling")) {

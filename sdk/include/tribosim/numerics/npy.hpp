@@ -2,7 +2,9 @@
 // NumPy .npy files (format versions 1.0, 2.0, 3.0; https://numpy.org/doc/stable/reference/
 // generated/numpy.lib.format.html). Reading: little-endian float64 ('<f8') or float32 ('<f4'),
 // C or Fortran order, any number of dimensions. Writing: version 1.0, '<f8', C order.
-// Errors are tribosim::InputError with the file in `where`.
+// Errors are tribosim::InputError with the file in `where`. Before anything is allocated the
+// reader refuses a header longer than kMaxNpyHeaderBytes, a shape whose element or byte count
+// overflows, more than kMaxNpyElements elements, and a shape the file is too short to hold.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -10,6 +12,9 @@
 #include "tribosim/grid.hpp"
 
 namespace tribosim::numerics {
+
+inline constexpr std::size_t kMaxNpyHeaderBytes = 65536;              // numpy writes a few hundred
+inline constexpr std::size_t kMaxNpyElements = std::size_t{1} << 27;  // 1 GiB as float64
 
 struct NpyArray {
     std::vector<std::size_t> shape;
