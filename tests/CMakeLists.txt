@@ -64,3 +64,12 @@ add_test(NAME plugin_readmes COMMAND plugin_readme_tests)
 add_test(NAME quick_start_wear_law
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_start/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_start_wear_law PROPERTIES LABELS "install")
+
+# Hostile input through the command line: broken workflows and surface files as data
+# (tests/hostile/*_cases.json), and generated ones too large to keep (docs/workflows.md, Limits).
+add_executable(hostile_input_tests hostile/test_hostile_input.cpp)
+target_link_libraries(hostile_input_tests PRIVATE tribosim_cli_support tribosim_catch_main)
+target_compile_definitions(hostile_input_tests PRIVATE TRIBOSIM_HOSTILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hostile")
+add_dependencies(hostile_input_tests tribosim tribosim_plugins test_plugins)
+add_test(NAME hostile_input COMMAND hostile_input_tests)
+set_tests_properties(hostile_input PROPERTIES TIMEOUT 600)

@@ -17,7 +17,7 @@ inline constexpr std::size_t kMaxObjectKeys = 1000;         // keys of one JSON 
 inline constexpr std::size_t kMaxKeyLength = 256;           // characters of one key
 inline constexpr std::size_t kMaxNameLength = 64;           // node ids, body, parameter, variant names
 inline constexpr std::size_t kMaxExpressionLength = 1000;   // characters of an "= ..." expression
-inline constexpr std::size_t kMaxExpressionDepth = 200;     // parser levels: ~66 nested (), 200 signs, 100 powers
+inline constexpr std::size_t kMaxExpressionDepth = 200;     // parser levels: 66 nested (), or 200 signs or powers
 inline constexpr long long kMaxGridPoints = 1ll << 22;      // nx * ny (2048 x 2048)
 inline constexpr long long kMaxGridAxisPoints = 16384;      // nx or ny
 inline constexpr long long kMaxSweepPoints = 100000;        // points of a grid sweep, lines of a bisection
