@@ -531,6 +531,46 @@ void check_variants(const json& variants, Diagnostics& diagnostics) {
     }
 }
 
+// The paths a sweep or the variants override must exist in the workflow (as --set requires),
+// checked here rather than found at every point after the first results were written.
+void check_override_paths(const json& raw, Diagnostics& diagnostics) {
+    auto check = [&](const std::string& path, const json& value, const std::string& where) {
+        auto parts = split_path(path);
+        if (parts.size() == 2 && parts[0] == "parameters") {
+            const json* parameters = find_path(raw, "parameters");
+            if (!parameters || !parameters->is_object() || !parameters->contains(parts[1])) {
+                std::vector<std::string> known;
+                if (parameters && parameters->is_object())
+                    for (const auto& [key, item] : parameters->items()) known.push_back(key);
+                diagnostics.error(where,
+                                  "no parameter '" + parts[1] + "' in the workflow" + suggestion(parts[1], known));
+            }
+            return;
+        }
+        json copy = raw;
+        try {
+            set_path(copy, path, value);
+        } catch (const std::exception& error) {
+            diagnostics.error(where, error.what());
+        }
+    };
+    const json* sweep = find_path(raw, "sweep");
+    if (sweep && sweep->is_object()) {
+        for (const char* key : {"grid", "over"})
+            if (const json* object = find_path(*sweep, key); object && object->is_object())
+                for (const auto& [path, values] : object->items())
+                    if (values.is_array() && !values.empty())
+                        check(path, values[0], join_path(std::string("sweep.") + key, path));
+        if (const json* path = find_path(*sweep, "bisect.path"); path && path->is_string())
+            check(path->get<std::string>(), json(0.0), "sweep.bisect.path");
+    }
+    const json* variants = find_path(raw, "variants");
+    if (variants && variants->is_object())
+        for (const auto& [name, sets] : variants->items())
+            if (sets.is_object())
+                for (const auto& [path, value] : sets.items()) check(path, value, "variants." + name + "." + path);
+}
+
 }  // namespace
 
 Workflow build_workflow(const fs::path& file, json raw, const std::vector<Override>& overrides) {
@@ -650,6 +690,7 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
         check_variants(*variants, diagnostics);
         workflow.variants = *variants;
     }
+    check_override_paths(raw, diagnostics);
     diagnostics.throw_if_any(label);
     return workflow;
 }

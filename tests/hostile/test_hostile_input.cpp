@@ -196,7 +196,7 @@ TEST_CASE("a 138 kB x-y-z file of scattered points is refused before its grid is
     check_refused(timed_run("validate " + shell_quote(kHostile + "/surface_workflow.json") + " --set " +
                             shell_quote("nodes.top.params.file=" + dir + "/scattered.xyz") +
                             " --set nodes.top.params.pixel_size=[] --set nodes.top.params.lateral_unit=1.25e-4"),
-                  {"scattered.xyz", "6000 points do not form a regular grid", "36000000 points"});
+                  {"scattered.xyz", "grid points are missing", "6000 points for a 6000 x 6000 grid"});
 }
 
 TEST_CASE("bench options that are not numbers are bad input") {

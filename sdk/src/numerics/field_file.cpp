@@ -155,15 +155,14 @@ GriddedPoints read_xyz(const std::string& path, const TextOptions& options) {
     };
     const Axis x_axis = axis_of([](const Point& p) { return p.x; }, "x");
     const Axis y_axis = axis_of([](const Point& p) { return p.y; }, "y");
-    // every grid point appears once, so the grid has exactly as many points as the file; checked
-    // before the grid is allocated (scattered points would make a grid of count_x * count_y)
-    if (static_cast<std::size_t>(x_axis.count) * static_cast<std::size_t>(y_axis.count) != points.size())
-        throw InputError(
-            path, std::to_string(points.size()) +
-                      " points do not form a regular grid: " + std::to_string(x_axis.count) + " distinct x and " +
-                      std::to_string(y_axis.count) + " distinct y would need " +
-                      std::to_string(static_cast<std::size_t>(x_axis.count) * static_cast<std::size_t>(y_axis.count)) +
-                      " points");
+    // every grid point appears once: fewer points than the grid they span is refused before the
+    // grid is allocated (scattered points span count_x * count_y cells: a 138 kB file, 1.2 GB);
+    // more points than cells means a repeated point, found with its line below
+    const std::size_t cells = static_cast<std::size_t>(x_axis.count) * static_cast<std::size_t>(y_axis.count);
+    if (cells > points.size())
+        throw InputError(path, "grid points are missing: " + std::to_string(points.size()) + " points for a " +
+                                   std::to_string(x_axis.count) + " x " + std::to_string(y_axis.count) +
+                                   " grid (an x-y-z file holds every point of its grid once)");
     GriddedPoints result;
     result.dx = x_axis.spacing;
     result.dy = y_axis.spacing;
