@@ -265,8 +265,11 @@ std::vector<std::string> split_path(const std::string& path) {
     return parts;
 }
 
+// An array index of a dot path: at most 9 digits, so that std::stoul cannot overflow (no
+// workflow array comes near 10^9 elements).
 static bool is_index(const std::string& part) {
-    return !part.empty() && std::all_of(part.begin(), part.end(), [](char c) { return std::isdigit(c); });
+    return !part.empty() && part.size() <= 9 &&
+           std::all_of(part.begin(), part.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
 }
 
 const json* find_path(const json& root, const std::string& path) {

@@ -104,6 +104,9 @@ Field read_matrix(const std::string& path, const TextOptions& options) {
                                                               " (as in line " + std::to_string(first_line) + ")");
         }
         data.insert(data.end(), values.begin(), values.end());
+        if (data.size() > kMaxNpyElements)  // the bound of the binary reader, for text as well
+            throw InputError(location(path, line_number),
+                             "more than " + std::to_string(kMaxNpyElements) + " values; refused");
     });
     if (data.empty()) throw InputError(path, "no data rows");
     const auto rows = static_cast<Eigen::Index>(data.size() / columns);
@@ -122,6 +125,9 @@ GriddedPoints read_xyz(const std::string& path, const TextOptions& options) {
         if (values.size() != 3)
             throw InputError(location(path, line_number),
                              "expected 3 values (x y z), found " + std::to_string(values.size()));
+        if (points.size() >= kMaxNpyElements)
+            throw InputError(location(path, line_number),
+                             "more than " + std::to_string(kMaxNpyElements) + " points; refused");
         points.push_back({values[0], values[1], values[2], line_number});
     });
     if (points.empty()) throw InputError(path, "no data rows");
