@@ -144,6 +144,14 @@ public:
         load_plugins();
         // Scene or loop problems found earlier: report them with the parameter problems, and do
         // not configure plugins on a scene known to be wrong.
+        // A value the reader could not substitute (a broken "= ..." expression) was already
+        // reported at its key: the type error of the unsubstituted string is left out.
+        Diagnostics merged;
+        for (const auto& found : diagnostics_.list())
+            if (std::none_of(wf().problems.begin(), wf().problems.end(),
+                             [&](const Diagnostic& problem) { return problem.where == found.where; }))
+                merged.error(found.where, found.message);
+        diagnostics_ = merged;
         for (const auto& problem : wf().problems) diagnostics_.error(problem.where, problem.message);
         diagnostics_.throw_if_any(label_);
         resolve_references();

@@ -1,5 +1,6 @@
 // Hostile input through the command line: broken and adversarial workflows and surface files
-// (as data in workflow_cases.json and surface_cases.json) and the cases too big to keep as
+// (as data in workflow_cases.json and surface_cases.json: exit code, fragments the output
+// contains, and optionally fragments it must not contain) and the cases too big to keep as
 // files (generated here). Each must end with its exit code and a message naming the file and
 // key, never a crash, a hang, or an allocation of the size the input declares; each within
 // kCaseSeconds. The limits are those of docs/workflows.md, "Limits".
@@ -71,7 +72,12 @@ void run_case_file(const std::string& file, std::size_t minimum_cases) {
             if (command == "run") args += " --quiet --out " + shell_quote(fresh_directory("hostile") + "/run");
             std::vector<std::string> fragments;
             for (const auto& fragment : item["contains"]) fragments.push_back(fragment.get<std::string>());
-            check_refused(timed_run(args), fragments, item["exit"].get<int>());
+            const Timed run = timed_run(args);
+            check_refused(run, fragments, item["exit"].get<int>());
+            for (const auto& fragment : item.value("absent", json::array())) {
+                INFO(run.result.output);
+                CHECK(run.result.output.find(fragment.get<std::string>()) == std::string::npos);
+            }
         }
     }
 }
