@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string_view>
@@ -67,6 +68,10 @@ void parse_line(const std::string& text, const std::string& path, int line_numbe
 // Calls `row(line_number, values)` for every data line.
 template <class RowHandler>
 void for_each_data_line(const std::string& path, const TextOptions& options, RowHandler row) {
+    std::error_code status_error;  // a FIFO blocks the open, a device never ends
+    const auto status = std::filesystem::status(path, status_error);
+    if (!status_error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw InputError(path, "not a regular file (a directory, FIFO or device)");
     std::ifstream file(path);
     if (!file) throw InputError(path, "cannot open file");
     std::string text;
@@ -99,6 +104,9 @@ Field read_matrix(const std::string& path, const TextOptions& options) {
                                                               " (as in line " + std::to_string(first_line) + ")");
         }
         data.insert(data.end(), values.begin(), values.end());
+        if (data.size() > kMaxNpyElements)  // the bound of the binary reader, for text as well
+            throw InputError(location(path, line_number),
+                             "more than " + std::to_string(kMaxNpyElements) + " values; refused");
     });
     if (data.empty()) throw InputError(path, "no data rows");
     const auto rows = static_cast<Eigen::Index>(data.size() / columns);
@@ -117,6 +125,9 @@ GriddedPoints read_xyz(const std::string& path, const TextOptions& options) {
         if (values.size() != 3)
             throw InputError(location(path, line_number),
                              "expected 3 values (x y z), found " + std::to_string(values.size()));
+        if (points.size() >= kMaxNpyElements)
+            throw InputError(location(path, line_number),
+                             "more than " + std::to_string(kMaxNpyElements) + " points; refused");
         points.push_back({values[0], values[1], values[2], line_number});
     });
     if (points.empty()) throw InputError(path, "no data rows");
@@ -150,6 +161,14 @@ GriddedPoints read_xyz(const std::string& path, const TextOptions& options) {
     };
     const Axis x_axis = axis_of([](const Point& p) { return p.x; }, "x");
     const Axis y_axis = axis_of([](const Point& p) { return p.y; }, "y");
+    // every grid point appears once: fewer points than the grid they span is refused before the
+    // grid is allocated (scattered points span count_x * count_y cells: a 138 kB file, 1.2 GB);
+    // more points than cells means a repeated point, found with its line below
+    const std::size_t cells = static_cast<std::size_t>(x_axis.count) * static_cast<std::size_t>(y_axis.count);
+    if (cells > points.size())
+        throw InputError(path, "grid points are missing: " + std::to_string(points.size()) + " points for a " +
+                                   std::to_string(x_axis.count) + " x " + std::to_string(y_axis.count) +
+                                   " grid (an x-y-z file holds every point of its grid once)");
     GriddedPoints result;
     result.dx = x_axis.spacing;
     result.dy = y_axis.spacing;
