@@ -891,6 +891,10 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
         folder->commit();
         save_wisdom(wisdom);
         std::cout << "results: " << fs::absolute(out).lexically_normal().string() << std::endl;
+        // the headline figures of a map or a diagram, where to look first
+        for (const char* figure : {"figures/wear_map.svg", "figures/transition.svg"})
+            if (fs::exists(out / figure))
+                std::cout << "figure: " << (fs::absolute(out) / figure).lexically_normal().string() << std::endl;
     } catch (const InputError& error) {
         print_error(error);
         return kExitBadInput;
