@@ -31,6 +31,10 @@ public:
             .boolean("hardness_cap", "bound the pressure by the hardness (elastic-perfectly-plastic surface)", false)
             .number("hardness", "Pa", "hardness for the cap; 0: the smaller hardness of the scene's materials", 0.0,
                     {0.0})
+            .boolean("permanent_depression",
+                     "with the cap: keep the capped interference as a plastic depression in later increments "
+                     "(false: the thesis's p <= H in each increment only)",
+                     true)
             .number("friction", "1", "friction coefficient mu where no friction_coefficient field is produced", 0.0,
                     {0.0, 10.0})
             .boolean("shear_coupling",
@@ -87,6 +91,7 @@ public:
         } else if (params.number("hardness") != 0.0) {
             throw ParameterError("hardness", "is used only with hardness_cap = true");
         }
+        permanent_depression_ = hardness_cap_ && params.boolean("permanent_depression");
         contact_length_ = params.number("contact_length");
         if (contact_length_ > 0.0 && grid.boundary != Boundary::line_contact)
             throw ParameterError("contact_length", "applies to a line_contact grid only");
@@ -107,10 +112,8 @@ public:
         NodeIo io{.optional_reads = {height_[0], height_[1], "friction_coefficient"},  // no surface node: flat
                   .lagged_reads = {wear_[0], wear_[1], adhesive_wear_[0], adhesive_wear_[1]},
                   .writes = {"pressure", "gap", "normal_displacement", "contact_mask", "shear_traction"}};
-        if (hardness_cap_) {
-            io.lagged_reads.push_back("plastic_displacement");
-            io.writes.push_back("plastic_displacement");
-        }
+        if (permanent_depression_) io.lagged_reads.push_back("plastic_displacement");
+        if (hardness_cap_) io.writes.push_back("plastic_displacement");
         return io;
     }
 
@@ -123,7 +126,7 @@ public:
             solver_ = std::make_unique<numerics::PolonskyKeerSolver>(grid, pair);
         }
         // the permanent depression at the start of this increment (unchanged by coupling passes)
-        const Field* plastic_base = hardness_cap_ ? &context.at_increment_start("plastic_displacement") : nullptr;
+        const Field* plastic_base = permanent_depression_ ? &context.at_increment_start("plastic_displacement") : nullptr;
 
         // separation before loading: s = sum of the (worn, plastically depressed) heights,
         // h = max(s) - s (heights are positive towards the counter body)
@@ -133,7 +136,7 @@ public:
             if (context.has_field(wear_[b])) summit -= finite_grid_field(context, wear_[b]);
             if (context.has_field(adhesive_wear_[b])) summit -= finite_grid_field(context, adhesive_wear_[b]);
         }
-        if (hardness_cap_) summit -= *plastic_base;
+        if (plastic_base != nullptr) summit -= *plastic_base;
         separation_ = summit.maxCoeff() - summit;
 
         numerics::ContactSettings settings = settings_;
@@ -155,7 +158,7 @@ public:
         Field& displacement = context.output("normal_displacement");
         Field* plastic = hardness_cap_ ? &context.output("plastic_displacement") : nullptr;
         solver_->surface_fields(separation_, pressure, &gap, &displacement, plastic);
-        if (plastic != nullptr) *plastic += *plastic_base;
+        if (plastic_base != nullptr) *plastic += *plastic_base;
         context.output("contact_mask") = (pressure > 0.0).cast<double>();
         Field& shear = context.output("shear_traction");
         if (have_friction_field)
@@ -205,6 +208,7 @@ private:
     numerics::ContactSettings settings_;
     bool warm_start_ = true;
     bool hardness_cap_ = false;
+    bool permanent_depression_ = false;  // the capped interference carried to later increments
     double contact_length_ = 0.0;
     std::string height_[2], wear_[2], adhesive_wear_[2];
     std::unique_ptr<numerics::PolonskyKeerSolver> solver_;

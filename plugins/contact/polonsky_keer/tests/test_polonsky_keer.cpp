@@ -131,6 +131,35 @@ TEST_CASE("Hardness cap: bounded pressure, plastic depression kept over incremen
     CHECK_THROWS_AS(configured_plugin<ContactModel>({{"hardness_cap", true}}, plain.scene()), ParameterError);
 }
 
+TEST_CASE("Hardness cap without a permanent depression: p <= H in each increment alone (the thesis)",
+          "[contact.polonsky_keer]") {
+    Material soft = steel();
+    soft.hardness = 0.5e9;
+    TestContext context(make_scene(48, 48, 2e-6, Boundary::non_periodic, steel(), soft));
+    const Grid& grid = context.scene().grid;
+    context.fields["height.upper"] = cap_height(grid, 2e-3);
+    context.load_value = 0.5;
+    auto node = configured_plugin<ContactModel>(
+        {{"hardness_cap", true}, {"permanent_depression", false}, {"tolerance", 1e-11}}, context.scene());
+    const NodeIo io = node->io();
+    CHECK(std::find(io.lagged_reads.begin(), io.lagged_reads.end(), "plastic_displacement") == io.lagged_reads.end());
+    CHECK(std::find(io.writes.begin(), io.writes.end(), "plastic_displacement") != io.writes.end());
+    node->run(context);
+    REQUIRE(context.converged);
+    const Field first_pressure = context.fields.at("pressure");
+    const Field first = context.fields.at("plastic_displacement");
+    CHECK(context.scalar("max_pressure") == 0.5e9);
+    CHECK(first.maxCoeff() > 0.0);
+    // the next increment at the same load starts from the undeformed surface: the same capped
+    // solution (with the permanent depression it would carry the load elastically instead)
+    context.begin_increment(1);
+    node->run(context);
+    REQUIRE(context.converged);
+    CHECK((context.fields.at("pressure") - first_pressure).abs().maxCoeff() <= 1e-6 * 0.5e9);
+    CHECK((context.fields.at("plastic_displacement") - first).abs().maxCoeff() <= 1e-6 * first.maxCoeff());
+    CHECK(context.scalar("plastic_fraction") > 0.0);
+}
+
 TEST_CASE("Parameter combinations that make no sense are rejected", "[contact.polonsky_keer]") {
     TestContext line(make_scene(16, 4, 1e-6, Boundary::line_contact, steel(), steel()));
     CHECK_THROWS_AS(configured_plugin<ContactModel>({{"control", std::string("approach")}}, line.scene()),
