@@ -1,10 +1,16 @@
 #include "job.hpp"
 
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -17,6 +23,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "activity.hpp"
 #include "figures.hpp"
 #include "model.hpp"
 #include "output.hpp"
@@ -189,35 +196,283 @@ struct PointResult {
     SeriesTable series;  // as in the point's series.csv; empty for a single solve
 };
 
-// Runs the workflow with extra overrides into `folder`; sweep and variants removed.
+// --- Process isolation of sweep, map and variant points -------------------------------------
+// Every point runs in a child process (fork), so that a plugin that crashes (SIGSEGV, abort) or
+// ends its process (exit()) takes down that point only, reported with the plugin and the signal.
+// Worker threads fork; everything the parent's threads do while a child may be forked (fork
+// itself and logging to the run's sinks) holds process_mutex(), so that a child never inherits a
+// lock held by another thread. The parent's threads load no plugin and plan no FFT meanwhile.
+
+std::mutex& process_mutex() {
+    static std::mutex mutex;
+    return mutex;
+}
+
+// Children alive, for the SIGINT / SIGTERM handler (which kills them before it keeps the folder).
+constexpr int kMaxChildren = 256;
+std::atomic<pid_t> live_children[kMaxChildren];
+
+enum class Role : int { idle, running, point_child };
+std::atomic<int> process_role{static_cast<int>(Role::idle)};
+
+// Exit statuses of a point's process: done (result written), ended by exit() of a plugin.
+constexpr int kChildDone = 0;
+constexpr int kChildExitCalled = 86;
+
+// std::exit / std::quick_exit called by a plugin: in a point's process the parent reports it;
+// in a single run the run is marked failed (exit code 1) with its partial folder kept.
+extern "C" void exit_guard() {
+    const auto role = static_cast<Role>(process_role.load());
+    if (role == Role::point_child) _exit(kChildExitCalled);
+    if (role != Role::running) return;
+    const char* kept = RunFolder::abandon_live(false, "the process was ended by exit() during the run");
+    std::fprintf(stderr,
+                 "error: the process was ended by exit() while running %s; the run did not finish%s%s (incomplete)\n",
+                 current_activity(), kept ? "; what it wrote is kept in " : "", kept ? kept : "");
+    std::fflush(stderr);
+    _exit(kExitFailure);
+}
+
+void install_exit_guard() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        std::atexit(exit_guard);
+        std::at_quick_exit(exit_guard);
+    });
+}
+
+void write_text_fd(int fd, const char* text) {
+    for (std::size_t left = std::strlen(text); left > 0;) {
+        ssize_t n = ::write(fd, text, left);
+        if (n <= 0) return;
+        text += n;
+        left -= static_cast<std::size_t>(n);
+    }
+}
+
+// SIGINT / SIGTERM: points' processes killed, the partial folder renamed to
+// <out>.interrupted-<pid> (INCOMPLETE says why), exit code 128 + signal (130, 143).
+extern "C" void on_interrupt(int signal_number) {
+    for (auto& child : live_children)
+        if (pid_t pid = child.load(); pid > 0) ::kill(pid, SIGKILL);
+    for (auto& child : live_children)
+        if (pid_t pid = child.load(); pid > 0) ::waitpid(pid, nullptr, 0);
+    const char* why = signal_number == SIGINT ? "interrupted by SIGINT" : "terminated by SIGTERM";
+    const char* kept = RunFolder::abandon_live(true, why);
+    write_text_fd(2, "\nerror: run ");
+    write_text_fd(2, why);
+    if (kept) {
+        write_text_fd(2, "; the partial results are kept in ");
+        write_text_fd(2, kept);
+        write_text_fd(2, " (incomplete)");
+    }
+    write_text_fd(2, "\n");
+    _exit(128 + signal_number);
+}
+
+// SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT in the run itself (a point's process has its own
+// report): what it wrote is kept as <out>.failed-<pid>, the plugin running is named, and the
+// signal is raised again with its default action (so the exit status still tells the signal).
+extern "C" void on_crash(int signal_number) {
+    const char* kept = RunFolder::abandon_live(false, "the process crashed (a fatal signal) during the run");
+    write_text_fd(2, "\nerror: crashed with signal ");
+    char number[4] = {static_cast<char>('0' + signal_number / 10 % 10), static_cast<char>('0' + signal_number % 10),
+                      '\0', '\0'};
+    write_text_fd(2, signal_number < 10 ? number + 1 : number);
+    write_text_fd(2, " while running ");
+    write_text_fd(2, current_activity());
+    if (kept) {
+        write_text_fd(2, "; what it wrote is kept in ");
+        write_text_fd(2, kept);
+        write_text_fd(2, " (incomplete)");
+    }
+    write_text_fd(2, "\n");
+    ::signal(signal_number, SIG_DFL);
+    ::raise(signal_number);
+}
+
+void install_interrupt_handlers() {
+    struct sigaction crash {};
+    crash.sa_handler = on_crash;
+    sigemptyset(&crash.sa_mask);
+    crash.sa_flags = SA_RESETHAND | SA_NODEFER;
+    for (int signal_number : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) sigaction(signal_number, &crash, nullptr);
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    sigemptyset(&action.sa_mask);
+    sigaddset(&action.sa_mask, SIGINT);
+    sigaddset(&action.sa_mask, SIGTERM);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+}
+
+json encode_number(double value) {
+    if (std::isfinite(value)) return value;
+    return std::isnan(value) ? "nan" : value > 0 ? "inf" : "-inf";
+}
+
+double decode_number(const json& value) {
+    if (value.is_number()) return value.get<double>();
+    const std::string text = value.get<std::string>();
+    return text == "inf" ? HUGE_VAL : text == "-inf" ? -HUGE_VAL : std::nan("");
+}
+
+RunStatus status_from(const std::string& text) {
+    for (RunStatus status : {RunStatus::ok, RunStatus::not_converged, RunStatus::bad_input, RunStatus::failed})
+        if (to_string(status) == text) return status;
+    return RunStatus::failed;
+}
+
+json point_json(const PointResult& point) {
+    json out = {{"status", std::string(to_string(point.status))},
+                {"message", point.message},
+                {"seconds", point.seconds},
+                {"scalars", json::object()},
+                {"columns", point.series.columns},
+                {"rows", json::array()}};
+    for (const auto& [name, value] : point.scalars) out["scalars"][name] = encode_number(value);
+    for (const auto& row : point.series.rows) {
+        json cells = json::array();
+        for (double value : row) cells.push_back(encode_number(value));
+        out["rows"].push_back(std::move(cells));
+    }
+    return out;
+}
+
+PointResult point_from_json(const json& in) {
+    PointResult point;
+    point.status = status_from(in.at("status").get<std::string>());
+    point.message = in.at("message").get<std::string>();
+    point.seconds = in.at("seconds").get<double>();
+    for (const auto& [name, value] : in.at("scalars").items()) point.scalars[name] = decode_number(value);
+    point.series.columns = in.at("columns").get<std::vector<std::string>>();
+    for (const auto& cells : in.at("rows")) {
+        std::vector<double> row;
+        for (const auto& cell : cells) row.push_back(decode_number(cell));
+        point.series.rows.push_back(std::move(row));
+    }
+    return point;
+}
+
+// Runs `work` in a child process with `folder` (created here) as its point folder; the child's
+// result comes back through a file in it. A child that crashes or calls exit() gives a failed
+// point whose message names what it was running (the shared activity buffer) and the signal.
+PointResult run_isolated(const fs::path& folder, const std::function<PointResult()>& work) {
+    PointResult point;
+    point.status = RunStatus::failed;
+    std::error_code error;
+    fs::create_directories(folder, error);
+    if (error) {
+        point.message = "cannot create " + folder.string() + ": " + error.message();
+        return point;
+    }
+    const fs::path result_file = folder / ".point-result.json";
+    void* mapping = ::mmap(nullptr, kActivitySize, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    char* shared = mapping == MAP_FAILED ? nullptr : static_cast<char*>(mapping);
+    if (shared) std::strcpy(shared, "the kernel, before the model was built");
+    pid_t pid;
+    int slot = -1;
+    {
+        std::lock_guard lock(process_mutex());
+        std::fflush(nullptr);  // nothing buffered in the parent is written twice
+        pid = ::fork();
+        if (pid == 0) {
+            // the point's process: one thread, the parent's handlers off, gone with the parent
+            for (int signal_number : {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
+                ::signal(signal_number, SIG_DFL);
+            ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+            process_role = static_cast<int>(Role::point_child);
+            for (auto& child : live_children) child = 0;
+            use_activity_buffer(shared);
+            PointResult result;
+            try {
+                result = work();
+            } catch (...) {
+                result.status = RunStatus::failed;
+                result.message = exception_text(std::current_exception());
+            }
+            bool written = false;
+            try {
+                std::ofstream out(result_file);
+                out << point_json(result).dump();
+                written = static_cast<bool>(out);
+            } catch (...) {
+            }
+            std::fflush(nullptr);
+            _exit(written ? kChildDone : kExitFailure + 100);
+        }
+        if (pid > 0)
+            for (int i = 0; i < kMaxChildren && slot < 0; ++i) {
+                pid_t expected = 0;
+                if (live_children[i].compare_exchange_strong(expected, pid)) slot = i;
+            }
+    }
+    if (pid < 0) {
+        if (shared) ::munmap(shared, kActivitySize);
+        point.message = std::string("cannot start a process for the point: ") + std::strerror(errno);
+        return point;
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (slot >= 0) live_children[slot] = 0;
+    const std::string activity = shared ? std::string(shared) : std::string("unknown");
+    if (shared) ::munmap(shared, kActivitySize);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == kChildDone && fs::exists(result_file)) {
+        try {
+            std::ifstream in(result_file);
+            point = point_from_json(json::parse(in));
+        } catch (const std::exception& parse_error) {
+            point.message = "the point's result could not be read back: " + std::string(parse_error.what());
+        }
+    } else if (WIFSIGNALED(status)) {
+        const int signal_number = WTERMSIG(status);
+        point.message = "crashed with signal " + std::to_string(signal_number) + " (" + strsignal(signal_number) +
+                        ") while running " + activity + "; the other points are not affected";
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) == kChildExitCalled) {
+        point.message = "ended its process with exit() while running " + activity + "; the point did not finish";
+    } else {
+        point.message = "its process ended with status " + std::to_string(WEXITSTATUS(status)) +
+                        " and no result while running " + activity + " (a plugin called _exit()?)";
+    }
+    fs::remove(result_file, error);
+    if (fs::is_empty(folder, error)) fs::remove(folder, error);
+    return point;
+}
+
+// Runs the workflow with extra overrides into `folder`; sweep and variants removed. In a
+// process of its own (run_isolated).
 PointResult run_point(const Workflow& base, const std::vector<Override>& overrides, const fs::path& folder,
                       PluginRegistry& registry, const std::shared_ptr<spdlog::logger>& parent, const std::string& name,
                       const std::string& stop_when_nonzero = "") {
-    PointResult point;
-    json raw = base.raw;
-    raw.erase("sweep");
-    raw.erase("variants");
-    try {
-        Workflow workflow = build_workflow(base.file, raw, overrides);
-        auto model = build_model(std::move(workflow), registry, sweep_scalars(base));
-        fs::create_directories(folder);
-        auto logger = make_logger(name, folder / "log.txt", "warn", false);
-        for (auto& sink : parent->sinks()) logger->sinks().push_back(sink);
-        RunResult result = execute(*model, folder, logger, false, stop_when_nonzero);
-        point.status = result.status;
-        point.message = result.message;
-        point.scalars = result.scalars;
-        point.seconds = result.seconds;
-        if (model->workflow.loop.type == LoopProgram::Type::increments)
-            point.series = series_table(result, model->workflow.loop.load);
-    } catch (const InputError& error) {
-        point.status = RunStatus::bad_input;
-        point.message = error.what();
-    } catch (const std::exception& error) {
-        point.status = RunStatus::failed;
-        point.message = error.what();
-    }
-    return point;
+    return run_isolated(folder, [&]() {
+        PointResult point;
+        json raw = base.raw;
+        raw.erase("sweep");
+        raw.erase("variants");
+        try {
+            Workflow workflow = build_workflow(base.file, raw, overrides);
+            set_activity("the kernel, building the point's model (plugin constructors and configure())");
+            auto model = build_model(std::move(workflow), registry, sweep_scalars(base));
+            auto logger = make_logger(name, folder / "log.txt", "warn", false);
+            for (auto& sink : parent->sinks()) logger->sinks().push_back(sink);
+            RunResult result = execute(*model, folder, logger, false, stop_when_nonzero);
+            logger->flush();
+            point.status = result.status;
+            point.message = result.message;
+            point.scalars = result.scalars;
+            point.seconds = result.seconds;
+            if (model->workflow.loop.type == LoopProgram::Type::increments)
+                point.series = series_table(result, model->workflow.loop.load);
+        } catch (const InputError& error) {
+            point.status = RunStatus::bad_input;
+            point.message = error.what();
+        } catch (...) {
+            point.status = RunStatus::failed;
+            point.message = exception_text(std::current_exception());
+        }
+        return point;
+    });
 }
 
 std::string value_text(const json& value) {
@@ -413,7 +668,6 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
         transition = read_transition_line(workflow, workflow.sweep["map"]["x"].get<std::string>(),
                                           workflow.sweep["map"]["y"].get<std::string>());
     std::vector<PointResult> points(count);
-    std::mutex print_mutex;
     std::atomic<int> done{0};
     parallel_for(count, threads, [&](int index) {
         std::vector<Override> overrides;
@@ -422,7 +676,7 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
         char name[32];
         std::snprintf(name, sizeof name, "point_%04d", index);
         points[index] = run_point(workflow, overrides, folder / "points" / name, registry, logger, name, stop_when);
-        std::lock_guard lock(print_mutex);
+        std::lock_guard lock(process_mutex());
         logger->info("sweep point {}/{} ({}): {} in {:.2f} s", ++done, count, name, to_string(points[index].status),
                      points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", name, points[index].message);
@@ -452,7 +706,11 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
 }
 
 // A bisection of the transition value (sweep.bisect.path) per value of sweep.over: each line
-// brackets the value at which the criterion `until` first fails, to the resolution.
+// brackets the value at which the criterion `until` first fails, to the resolution. A point that
+// did not converge (a solver or a coupled group stopped before its tolerance) is neither passed
+// nor failed: it is undetermined (sweep.bisect.not_converged "undetermined", the default), listed
+// in transition.csv, and the line keeps the bracket of its determined points; with "failed" it
+// counts as failed (an avalanche that never settles is the severe regime).
 class Bisection {
 public:
     Bisection(const Workflow& workflow, const fs::path& folder, PluginRegistry& registry,
@@ -464,18 +722,23 @@ public:
           logger_(logger),
           path_(bisect_["path"].get<std::string>()),
           until_(bisect_["until"].get<std::string>()),
-          resolution_(bisect_["resolution"].get<double>()) {
+          resolution_(bisect_["resolution"].get<double>()),
+          not_converged_(bisect_.value("not_converged", std::string("undetermined"))) {
         if (workflow.sweep.contains("over"))
             for (const auto& [p, list] : workflow.sweep["over"].items()) {
                 over_paths_.push_back(p);
                 over_values_.emplace_back(list.begin(), list.end());
             }
         if (over_paths_.size() > 1) throw InputError("sweep.over", "bisection takes one 'over' path");
+        if (not_converged_ != "undetermined" && not_converged_ != "failed")
+            throw InputError("sweep.bisect.not_converged", "must be \"undetermined\" or \"failed\"");
         lines_.resize(over_paths_.empty() ? 1 : over_values_[0].size());
-        evaluations_csv_ << over_name() << "," << path_ << ",status,failed,seconds\n";
+        evaluations_csv_ << over_name() << "," << path_ << ",status,failed,verdict,seconds\n";
     }
 
     int run(int threads) {
+        logger_->info("bisection: a point that did not converge counts as {} (sweep.bisect.not_converged)",
+                      not_converged_);
         parallel_for(static_cast<int>(lines_.size()), threads, [this](int index) { run_line(index); });
         int worst = write_transition_csv();
         write_diagram();
@@ -486,43 +749,54 @@ public:
     }
 
 private:
+    enum class Verdict { passed, failed, undetermined, error };
+    static const char* text(Verdict verdict) {
+        switch (verdict) {
+            case Verdict::passed: return "passed";
+            case Verdict::failed: return "failed";
+            case Verdict::undetermined: return "undetermined";
+            case Verdict::error: return "error";
+        }
+        return "error";
+    }
+
     struct Line {
         double low = 0, high = 0;
-        bool failed_low = false, failed_high = false;
+        Verdict at_low = Verdict::error, at_high = Verdict::error;
+        std::vector<double> undetermined;  // values whose point did not converge
         int evaluations = 0;
         double seconds = 0;
         RunStatus status = RunStatus::ok;
         std::string message;
-        bool bracketed() const { return !failed_low && failed_high; }
+        bool failed_low() const { return at_low == Verdict::failed; }
+        // a transition between two determined points: passed at low, failed at high
+        bool bracketed() const { return at_low == Verdict::passed && at_high == Verdict::failed; }
     };
 
     std::string over_name() const { return over_paths_.empty() ? "over" : over_paths_[0]; }
     std::string over_text(int index) const { return over_paths_.empty() ? "" : value_text(over_values_[0][index]); }
 
-    // Both ends first; a transition inside the range is then halved down to the resolution.
+    // Both ends first; a transition inside the range is then halved down to the resolution. An
+    // undetermined point stops the halving: the bracket stays that of the determined points.
     void run_line(int index) {
         Line& line = lines_[index];
         line.low = bisect_["low"].get<double>();
         line.high = bisect_["high"].get<double>();
-        auto low = evaluate(index, line.low);
-        if (!low) return;
-        line.failed_low = *low;
-        if (line.failed_low) return;  // transition below the range
-        auto high = evaluate(index, line.high);
-        if (!high) return;
-        line.failed_high = *high;
-        if (!line.failed_high) return;  // no transition in the range
+        line.at_low = evaluate(index, line.low);
+        if (line.at_low == Verdict::error || line.at_low == Verdict::failed) return;  // failed: below the range
+        line.at_high = evaluate(index, line.high);
+        if (line.at_high != Verdict::failed || line.at_low != Verdict::passed) return;
         // (relative slack: 2.6 - 2.5 must count as a resolution of 0.1)
         while (line.high - line.low > resolution_ * (1.0 + 1e-9)) {
             double middle = 0.5 * (line.low + line.high);
-            auto failed = evaluate(index, middle);
-            if (!failed) return;
-            (*failed ? line.high : line.low) = middle;
+            Verdict verdict = evaluate(index, middle);
+            if (verdict == Verdict::error || verdict == Verdict::undetermined) return;
+            (verdict == Verdict::failed ? line.high : line.low) = middle;
         }
     }
 
-    // One run at `value`: whether the criterion failed, or nothing when the run did not end ok.
-    std::optional<bool> evaluate(int index, double value) {
+    // One run at `value` and its verdict; error when the run did not end ok or converge.
+    Verdict evaluate(int index, double value) {
         Line& line = lines_[index];
         std::vector<Override> overrides;
         if (!over_paths_.empty()) overrides.push_back({over_paths_[0], over_values_[0][index]});
@@ -535,46 +809,74 @@ private:
         ++line.evaluations;
         line.seconds += point.seconds;
         auto it = point.scalars.find(until_);
-        bool failed = it != point.scalars.end() && it->second != 0.0;
-        record(index, value, point, failed);
-        if (point.status != RunStatus::ok) {
+        const bool failed = it != point.scalars.end() && it->second != 0.0;
+        Verdict verdict = failed ? Verdict::failed : Verdict::passed;
+        if (point.status == RunStatus::not_converged) {
+            verdict = not_converged_ == "failed" ? Verdict::failed : Verdict::undetermined;
+            if (verdict == Verdict::undetermined) line.undetermined.push_back(value);
+        } else if (point.status != RunStatus::ok) {
+            verdict = Verdict::error;
             line.status = point.status;
             line.message = point.message;
-            return std::nullopt;
+        } else if (it == point.scalars.end()) {
+            verdict = Verdict::error;
+            line.status = RunStatus::bad_input;
+            std::string produced;
+            for (const auto& [scalar, v] : point.scalars) produced += (produced.empty() ? "" : ", ") + scalar;
+            line.message = "sweep.bisect.until: the scalar '" + until_ + "' was not produced by the point" +
+                           (produced.empty() ? std::string() : " (it gives: " + produced + ")");
         }
-        if (it == point.scalars.end()) {
-            line.status = RunStatus::failed;
-            line.message = "scalar '" + until_ + "' was not produced";
-            return std::nullopt;
-        }
-        return failed;
+        record(index, value, point, failed, verdict);
+        return verdict;
     }
 
-    void record(int index, double value, const PointResult& point, bool failed) {
-        std::lock_guard lock(mutex_);
+    void record(int index, double value, const PointResult& point, bool failed, Verdict verdict) {
+        std::lock_guard lock(process_mutex());
         evaluations_csv_ << over_text(index) << "," << format_double(value) << "," << to_string(point.status) << ","
-                         << (failed ? 1 : 0) << "," << format_double(point.seconds) << "\n";
-        logger_->info("bisection {}={} {}={}: {} ({}), {:.2f} s", over_paths_.empty() ? "" : over_paths_[0],
-                      over_text(index), path_, format_double(value), failed ? "failed" : "passed",
-                      to_string(point.status), point.seconds);
+                         << (failed ? 1 : 0) << "," << text(verdict) << "," << format_double(point.seconds) << "\n";
+        if (point.status == RunStatus::not_converged)
+            logger_->warn("bisection {}={} {}={}: did not converge, counted as {}: {}",
+                          over_paths_.empty() ? "" : over_paths_[0], over_text(index), path_, format_double(value),
+                          text(verdict), point.message);
+        else
+            logger_->info("bisection {}={} {}={}: {} ({}), {:.2f} s", over_paths_.empty() ? "" : over_paths_[0],
+                          over_text(index), path_, format_double(value), text(verdict), to_string(point.status),
+                          point.seconds);
     }
 
-    // transition.csv; returns the combined exit code of the lines.
+    static const char* bracket_text(const Line& line, double resolution) {
+        if (line.bracketed()) return line.high - line.low > resolution * (1.0 + 1e-9) ? "wider" : "yes";
+        if (line.failed_low()) return "below_low";
+        if (line.at_high == Verdict::passed) return "above_high";
+        if (line.at_low == Verdict::undetermined || line.at_high == Verdict::undetermined) return "undetermined";
+        return "no";
+    }
+
+    // transition.csv; returns the combined exit code of the lines. `bracketed`: yes (to the
+    // resolution), wider (a point inside did not converge), below_low, above_high,
+    // undetermined (an end did not converge) or no (a run ended in error).
     int write_transition_csv() {
         std::ostringstream csv;
         csv << over_name() << ",transition," << path_ << "_low," << path_
-            << "_high,bracketed,evaluations,seconds,status\n";
+            << "_high,bracketed,undetermined,not_converged,evaluations,seconds,status\n";
         int worst = kExitOk;
         for (std::size_t index = 0; index < lines_.size(); ++index) {
-            const Line& line = lines_[index];
+            Line& line = lines_[index];
+            std::string undetermined;
+            for (double value : line.undetermined)
+                undetermined += (undetermined.empty() ? "" : ";") + format_double(value);
+            if (!line.undetermined.empty() && line.status == RunStatus::ok) {
+                line.status = RunStatus::not_converged;
+                line.message = std::to_string(line.undetermined.size()) + " point" +
+                               (line.undetermined.size() == 1 ? "" : "s") + " did not converge (" + undetermined +
+                               "): undetermined, neither passed nor failed; the bracket is that of the determined "
+                               "points (sweep.bisect.not_converged \"failed\" counts them as failed)";
+            }
             csv << over_text(static_cast<int>(index)) << ","
                 << (line.bracketed() ? format_double(0.5 * (line.low + line.high)) : "") << ","
-                << format_double(line.low) << "," << format_double(line.high) << ","
-                << (line.bracketed()  ? "yes"
-                    : line.failed_low ? "below_low"
-                                      : "above_high")
-                << "," << line.evaluations << "," << format_double(line.seconds) << "," << to_string(line.status)
-                << "\n";
+                << format_double(line.low) << "," << format_double(line.high) << "," << bracket_text(line, resolution_)
+                << "," << undetermined << "," << not_converged_ << "," << line.evaluations << ","
+                << format_double(line.seconds) << "," << to_string(line.status) << "\n";
             if (line.status != RunStatus::ok) {
                 logger_->error("bisection line {}: {}", index, line.message);
                 worst = combine_exit_codes(worst, line.status);
@@ -624,11 +926,11 @@ private:
     std::shared_ptr<spdlog::logger> logger_;
     std::string path_, until_;
     double resolution_;
+    std::string not_converged_;  // "undetermined" or "failed"
     std::vector<std::string> over_paths_;
     std::vector<std::vector<json>> over_values_;
     std::vector<Line> lines_;
     std::ostringstream evaluations_csv_;
-    std::mutex mutex_;
 };
 
 int run_bisection(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
@@ -737,6 +1039,7 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     parallel_for(count, threads, [&](int index) {
         points[index] =
             run_point(workflow, sets[index], folder / "variants" / names[index], registry, logger, names[index]);
+        std::lock_guard lock(process_mutex());
         logger->info("variant {}: {} in {:.2f} s", names[index], to_string(points[index].status),
                      points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", names[index], points[index].message);
@@ -829,6 +1132,10 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
     }
     fs::path out =
         options.out.empty() ? fs::path("runs") / (options.workflow.stem().string() + "-" + timestamp()) : options.out;
+    // From here a signal or a plugin's exit() keeps the partial folder under a name that never
+    // looks complete (RunFolder::abandon_live).
+    install_exit_guard();
+    install_interrupt_handlers();
     std::unique_ptr<RunFolder> folder;
     try {
         folder = std::make_unique<RunFolder>(out, options.force);
@@ -836,11 +1143,28 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
         print_error(error);
         return kExitBadInput;
     }
+    struct RoleScope {
+        RoleScope() { process_role = static_cast<int>(Role::running); }
+        ~RoleScope() { process_role = static_cast<int>(Role::idle); }
+    } role_scope;
     auto logger = make_logger("tribosim", folder->path() / "log.txt", options.quiet ? "warn" : options.log_level, true);
     const fs::path wisdom = wisdom_file();
     if (!wisdom.empty() && numerics::import_wisdom(wisdom.string()))
         logger->debug("FFTW wisdom read from {}", wisdom.string());
+    // A failed run (exit code 1) keeps what it wrote, renamed so that it never looks complete.
+    auto keep_failed = [&](const std::string& reason) {
+        try {
+            logger->error("run failed; what it wrote is kept, marked incomplete");
+            logger->flush();
+            const fs::path kept = folder->keep_incomplete(reason);
+            std::cerr << "error: run failed; what it wrote is kept in " << kept.string() << " (incomplete)"
+                      << std::endl;
+        } catch (const std::exception& error) {
+            std::cerr << "error: the partial results could not be kept: " << error.what() << std::endl;
+        }
+    };
     int code = kExitOk;
+    std::string failure;
     try {
         const Workflow& workflow = model->workflow;
         log_workflow(options, out, *logger);
@@ -849,22 +1173,25 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
             code = workflow.sweep.contains("bisect")
                        ? run_bisection(workflow, folder->path(), options.threads, registry, logger)
                        : run_grid_sweep(workflow, folder->path(), options.threads, registry, logger);
+            failure = "a point failed (see the log)";
         } else if (workflow.variants.is_object()) {
             write_json(folder->path() / "workflow.json", workflow.raw);
             code = run_variants(workflow, folder->path(), options.threads, registry, logger);
+            failure = "a variant failed (see variants.csv and the log)";
         } else {
             // a single run gives its threads to the FFTs; sweeps run points in parallel instead
             if (options.threads > 1) numerics::set_transform_threads(options.threads);
             RunResult result = execute(*model, folder->path(), logger, !options.quiet);
             code = exit_code_of(result.status);
+            failure = result.message;
             if (code == kExitOk)
                 logger->info("done in {:.2f} s ({} increment{})", result.seconds, result.increments_done,
                              result.increments_done == 1 ? "" : "s");
         }
         logger->flush();
         if (code == kExitFailure) {
-            logger->error("run failed; no results written");
-            return code;  // the temporary folder is removed
+            keep_failed(failure);
+            return code;
         }
         folder->commit();
         save_wisdom(wisdom);
@@ -872,8 +1199,10 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
     } catch (const InputError& error) {
         print_error(error);
         return kExitBadInput;
-    } catch (const std::exception& error) {
-        print_error(error);
+    } catch (...) {
+        const std::string message = exception_text(std::current_exception());
+        std::cerr << "error: " << message << std::endl;
+        keep_failed(message);
         return kExitFailure;
     }
     return code;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "activity.hpp"
 #include "checker.hpp"
 #include "tribosim/errors.hpp"
 #include "tribosim/kinds.hpp"
@@ -178,7 +179,14 @@ private:
             ModelNode node;
             node.spec = spec;
             node.kind = plugin->info->kind;
-            check_params(node, plugin->info->schema());
+            const ParameterSchema* schema = nullptr;
+            try {
+                schema = &plugin->info->schema();
+            } catch (...) {
+                throw std::runtime_error(path + ": plugin " + spec.plugin + " (" + plugin->file.string() +
+                                         ") failed in schema(): " + exception_text(std::current_exception()));
+            }
+            check_params(node, *schema);
             if (instantiate(node, plugin)) model_->nodes.push_back(std::move(node));
         }
     }
@@ -226,11 +234,12 @@ private:
         auto instance = std::make_shared<PluginInstance>();
         instance->plugin = plugin;
         try {
+            set_activity("node '%s' (%s) in its constructor", node.spec.id.c_str(), node.spec.plugin.c_str());
             instance->object = plugin->info->create();
-        } catch (const std::exception& error) {
+        } catch (...) {
             // a plugin that cannot even be constructed is a fault of the plugin, not of the input
             throw std::runtime_error(path + ": plugin " + node.spec.plugin + " (" + plugin->file.string() +
-                                     ") could not be created: " + error.what());
+                                     ") could not be created: " + exception_text(std::current_exception()));
         }
         if (!instance->object || !implements_kind(*instance->object, node.kind)) {
             diagnostics_.error(path, "plugin " + plugin->file.string() + " does not implement the '" + node.kind +
@@ -277,6 +286,7 @@ private:
         for (ModelNode* node : configure_order) {
             const std::string path = "nodes." + node->spec.id;
             try {
+                set_activity("node '%s' (%s) in configure()", node->spec.id.c_str(), node->spec.plugin.c_str());
                 node->instance->object->configure(node->params, wf().scene);
                 if (node->process) node->io = node->process->io();
             } catch (const InputError& error) {
@@ -288,6 +298,9 @@ private:
                     diagnostics_.error(error.where().empty() ? path : path + ": " + error.where(), error.message());
             } catch (const std::exception& error) {
                 diagnostics_.error(path, node->spec.plugin + " failed in configure: " + error.what());
+            } catch (...) {
+                diagnostics_.error(
+                    path, node->spec.plugin + " failed in configure: " + exception_text(std::current_exception()));
             }
         }
     }

@@ -1,11 +1,15 @@
 #include "output.hpp"
 
+#include <fcntl.h>
 #include <fftw3.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -40,33 +44,109 @@ void check_replaceable(const fs::path& target) {
                                               RunFolder::kMarker + "); --force replaces only run folders");
 }
 
+// The live run folder's paths as C strings, for RunFolder::abandon_live (no allocation there).
+constexpr std::size_t kPathBytes = 4096;
+char live_temporary[kPathBytes] = "";
+char live_interrupted[kPathBytes] = "";
+char live_failed[kPathBytes] = "";
+char live_lock[kPathBytes] = "";
+
+void copy_path(char* into, const std::string& path) {
+    if (path.size() >= kPathBytes) {
+        into[0] = '\0';
+        return;
+    }
+    std::memcpy(into, path.c_str(), path.size() + 1);
+}
+
+std::string incomplete_name(const fs::path& target, const char* what) {
+    return target.string() + "." + what + "-" + std::to_string(getpid());
+}
+
+void write_all(int fd, const char* text) {
+    std::size_t left = std::strlen(text);
+    while (left > 0) {
+        ssize_t written = ::write(fd, text, left);
+        if (written <= 0) return;
+        text += written;
+        left -= static_cast<std::size_t>(written);
+    }
+}
+
 }  // namespace
 
 RunFolder::RunFolder(fs::path target, bool force) : target_(normalised_target(target)), force_(force) {
     std::error_code error;
-    if (fs::exists(fs::symlink_status(target_, error))) {
-        if (!force_)
-            throw InputError(target_.string(), "the output folder exists; choose another --out or pass --force");
-        check_replaceable(target_);
-    }
     fs::path parent = target_.parent_path();
     fs::create_directories(parent, error);
     if (error) throw InputError(parent.string(), "cannot create the output folder: " + error.message());
-    std::random_device random;
-    temporary_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(getpid()) + "-" +
-                           std::to_string(random() % 100000));
-    fs::create_directories(temporary_, error);
-    if (error) throw InputError(temporary_.string(), "cannot create the output folder: " + error.message());
-    std::ofstream marker(temporary_ / kMarker);
-    marker << "a tribosim run folder: tribosim run --force may replace it\n";
-    if (!marker) throw InputError(temporary_.string(), "cannot write to the output folder");
+    // One writer per target. flock is released when the process ends however it ends; the inode
+    // check catches a lock file that a finishing run unlinked between our open and our flock.
+    lock_file_ = parent / ("." + target_.filename().string() + ".lock");
+    for (int attempt = 0; attempt < 5 && lock_fd_ < 0; ++attempt) {
+        int fd = ::open(lock_file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0)
+            throw InputError(lock_file_.string(), std::string("cannot create the lock file: ") + std::strerror(errno));
+        if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            char pid[32] = "";
+            ssize_t n = ::pread(fd, pid, sizeof pid - 1, 0);
+            pid[n > 0 ? n : 0] = '\0';
+            ::close(fd);
+            std::string owner = pid[0] ? std::string(" (pid ") + std::strtok(pid, "\n") + ")" : std::string();
+            throw InputError(target_.string(), "another tribosim run" + owner +
+                                                   " is writing to this output folder; choose another --out");
+        }
+        struct stat opened {
+        }, named{};
+        if (::fstat(fd, &opened) == 0 && ::stat(lock_file_.c_str(), &named) == 0 && opened.st_ino == named.st_ino &&
+            opened.st_dev == named.st_dev) {
+            lock_fd_ = fd;
+        } else {
+            ::close(fd);
+        }
+    }
+    if (lock_fd_ < 0) throw InputError(lock_file_.string(), "cannot lock the output folder");
+    const std::string pid = std::to_string(getpid()) + "\n";
+    if (::ftruncate(lock_fd_, 0) == 0) write_all(lock_fd_, pid.c_str());
+    try {
+        if (fs::exists(fs::symlink_status(target_, error))) {
+            if (!force_)
+                throw InputError(target_.string(), "the output folder exists; choose another --out or pass --force");
+            check_replaceable(target_);
+        }
+        std::random_device random;
+        temporary_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(getpid()) + "-" +
+                               std::to_string(random() % 100000));
+        fs::create_directories(temporary_, error);
+        if (error) throw InputError(temporary_.string(), "cannot create the output folder: " + error.message());
+        std::ofstream marker(temporary_ / kMarker);
+        marker << "a tribosim run folder: tribosim run --force may replace it\n";
+        if (!marker) throw InputError(temporary_.string(), "cannot write to the output folder");
+    } catch (...) {
+        release_lock();
+        throw;
+    }
+    copy_path(live_interrupted, incomplete_name(target_, "interrupted"));
+    copy_path(live_failed, incomplete_name(target_, "failed"));
+    copy_path(live_lock, lock_file_.string());
+    copy_path(live_temporary, temporary_.string());
 }
 
 RunFolder::~RunFolder() {
+    live_temporary[0] = '\0';
     if (!committed_) {
         std::error_code error;
         fs::remove_all(temporary_, error);
     }
+    release_lock();
+}
+
+void RunFolder::release_lock() {
+    if (lock_fd_ < 0) return;
+    live_lock[0] = '\0';
+    ::unlink(lock_file_.c_str());  // while still holding the lock: see the inode check above
+    ::close(lock_fd_);
+    lock_fd_ = -1;
 }
 
 void RunFolder::commit() {
@@ -78,9 +158,48 @@ void RunFolder::commit() {
         old = target_.parent_path() / ("." + target_.filename().string() + ".old-" + std::to_string(getpid()));
         fs::rename(target_, old);
     }
+    live_temporary[0] = '\0';
     fs::rename(temporary_, target_);
     committed_ = true;
     if (!old.empty()) fs::remove_all(old, error);
+    release_lock();
+}
+
+fs::path RunFolder::keep_incomplete(const std::string& reason) {
+    live_temporary[0] = '\0';
+    const fs::path kept = incomplete_name(target_, "failed");
+    std::error_code error;
+    fs::remove_all(kept, error);  // a leftover of an earlier process with the same pid
+    fs::rename(temporary_, kept);
+    committed_ = true;
+    std::ofstream(kept / kIncomplete) << "incomplete: this run failed; what it wrote before is kept here\n"
+                                      << reason << "\n";
+    release_lock();
+    return kept;
+}
+
+const char* RunFolder::abandon_live(bool interrupted, const char* reason) {
+    if (live_temporary[0] == '\0') return nullptr;
+    const char* kept = interrupted ? live_interrupted : live_failed;
+    if (kept[0] == '\0' || ::rename(live_temporary, kept) != 0) return nullptr;
+    live_temporary[0] = '\0';
+    if (live_lock[0] != '\0') ::unlink(live_lock);  // the lock itself goes with the process
+    live_lock[0] = '\0';
+    static char marker[kPathBytes + 16];
+    std::size_t length = std::strlen(kept);
+    if (length + 1 + std::strlen(kIncomplete) < sizeof marker) {
+        std::memcpy(marker, kept, length);
+        marker[length] = '/';
+        std::memcpy(marker + length + 1, kIncomplete, std::strlen(kIncomplete) + 1);
+        int fd = ::open(marker, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (fd >= 0) {
+            write_all(fd, "incomplete: ");
+            write_all(fd, reason);
+            write_all(fd, "\n");
+            ::close(fd);
+        }
+    }
+    return kept;
 }
 
 namespace {
@@ -169,10 +288,10 @@ SeriesTable cycle_table(const SeriesTable& series, const LoadProgram& load) {
         }
         const auto& end = series.rows[last];
         const bool complete = std::abs(end[static_cast<std::size_t>(time)] / load.period - cycle) <= 1e-9 * cycle;
-        std::vector<double> row{cycle, complete ? 1.0 : 0.0, static_cast<double>(last - first + 1),
-                                series.rows[peak][static_cast<std::size_t>(load_column)],
-                                increment >= 0 ? series.rows[peak][static_cast<std::size_t>(increment)]
-                                               : static_cast<double>(peak)};
+        std::vector<double> row{
+            cycle, complete ? 1.0 : 0.0, static_cast<double>(last - first + 1),
+            series.rows[peak][static_cast<std::size_t>(load_column)],
+            increment >= 0 ? series.rows[peak][static_cast<std::size_t>(increment)] : static_cast<double>(peak)};
         for (int c : scalars) row.push_back(end[static_cast<std::size_t>(c)]);
         for (int c : scalars) row.push_back(series.rows[peak][static_cast<std::size_t>(c)]);
         table.rows.push_back(std::move(row));

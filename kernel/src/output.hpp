@@ -1,7 +1,11 @@
 #pragma once
 // Run folders and the files in them. A run is written into a hidden temporary folder next to the
 // target and renamed into place only when complete, so a killed run never leaves a folder that
-// looks finished, and an existing folder is replaced only with --force (after success).
+// looks finished, and an existing folder is replaced only with --force (after success). A run
+// that fails, is interrupted (SIGINT, SIGTERM) or is ended by a plugin's exit() keeps what it
+// wrote as `<target>.failed-<pid>` or `<target>.interrupted-<pid>`, with a file INCOMPLETE that
+// says why. One run at a time writes to a target: a lock file `.<name>.lock` beside it (flock,
+// released by the system when the process dies) refuses a second run to the same --out.
 #include <filesystem>
 #include <string>
 
@@ -16,8 +20,11 @@ public:
     // The file that marks a folder as a tribosim run folder; --force replaces only such folders.
     static constexpr const char* kMarker = ".tribosim-run";
 
+    // The file in a kept partial folder that says why it is incomplete.
+    static constexpr const char* kIncomplete = "INCOMPLETE";
+
     // Throws InputError if `target` exists and `force` is false, or exists and is not a run
-    // folder (no marker) even with `force`.
+    // folder (no marker) even with `force`, or another run is writing to it (naming its pid).
     RunFolder(std::filesystem::path target, bool force);
     ~RunFolder();
     RunFolder(const RunFolder&) = delete;
@@ -26,10 +33,21 @@ public:
     const std::filesystem::path& path() const { return temporary_; }  // write here
     const std::filesystem::path& target() const { return target_; }
     void commit();  // atomically move into place (replacing an old folder when forced)
+    // Keeps what was written as `<target>.failed-<pid>` with INCOMPLETE holding `reason`; returns
+    // that path. For a run that failed (exit code 1): its series so far, log and summary.
+    std::filesystem::path keep_incomplete(const std::string& reason);
+
+    // For a signal handler or an exit() guard, async-signal-safe: renames the temporary folder of
+    // the run folder alive in this process to `<target>.<interrupted|failed>-<pid>` and writes
+    // `reason` into its INCOMPLETE file. Returns the new path, or nullptr when none is alive.
+    static const char* abandon_live(bool interrupted, const char* reason);
 
 private:
+    void release_lock();
     std::filesystem::path target_;
     std::filesystem::path temporary_;
+    std::filesystem::path lock_file_;
+    int lock_fd_ = -1;
     bool force_;
     bool committed_ = false;
 };

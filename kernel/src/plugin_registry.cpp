@@ -1,9 +1,15 @@
 #include "plugin_registry.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
+#include "activity.hpp"
 #include "json_util.hpp"
 #include "tribosim/errors.hpp"
 #include "tribosim/kinds.hpp"
@@ -123,10 +129,91 @@ std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
     return plugin;
 }
 
+// Opens the plugin, reads its schema and makes (and destroys) one instance in a child process:
+// a library whose static constructor crashes, or a plugin that crashes or ends the process when
+// asked for its schema or instance, is named instead of taking the listing down. Returns the
+// problem, or "" when the plugin can be loaded here.
+namespace {
+constexpr const char* kProbeFine = "\x01";  // what a probe that found nothing wrong writes
+}  // namespace
+
+std::string PluginRegistry::probe(const std::string& name) {
+    int channel[2];
+    if (::pipe(channel) != 0) return "";  // no probe possible: load in-process as before
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(channel[0]);
+        ::close(channel[1]);
+        return "";
+    }
+    if (pid == 0) {
+        ::close(channel[0]);
+        std::string problem;
+        try {
+            auto plugin = load(name);
+            try {
+                plugin->info->schema();
+            } catch (...) {
+                throw std::runtime_error("plugin " + name + " (" + plugin->file.string() +
+                                         ") failed in schema(): " + exception_text(std::current_exception()));
+            }
+            try {
+                plugin->info->create().reset();
+            } catch (...) {
+                throw std::runtime_error("plugin " + name + " (" + plugin->file.string() +
+                                         ") could not be created: " + exception_text(std::current_exception()));
+            }
+        } catch (...) {
+            problem = exception_text(std::current_exception());
+        }
+        if (problem.empty()) problem = kProbeFine;
+        const char* text = problem.c_str();
+        for (std::size_t left = problem.size(); left > 0;) {
+            ssize_t n = ::write(channel[1], text, left);
+            if (n <= 0) break;
+            text += n;
+            left -= static_cast<std::size_t>(n);
+        }
+        _exit(problem == kProbeFine ? 0 : 3);
+    }
+    ::close(channel[1]);
+    std::string problem;
+    char buffer[4096];
+    for (ssize_t n; (n = ::read(channel[0], buffer, sizeof buffer)) != 0;) {
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        problem.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(channel[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    std::string file;
+    if (auto found = scan(); found.count(name) && !found[name].empty())
+        file = " (" + found[name].front().string() + ")";
+    if (WIFSIGNALED(status))
+        return "plugin " + name + file + " crashed with signal " + std::to_string(WTERMSIG(status)) + " (" +
+               strsignal(WTERMSIG(status)) + ") when its library was opened or asked for its schema or an instance";
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && problem == kProbeFine) return "";
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        return "plugin " + name + file + " ended the process when its library was opened or asked for its schema";
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3)
+        return "plugin " + name + file + " ended the process (exit status " + std::to_string(WEXITSTATUS(status)) +
+               ") when its library was opened or asked for its schema or an instance";
+    return problem;
+}
+
 std::vector<std::shared_ptr<LoadedPlugin>> PluginRegistry::load_all(std::vector<std::string>& problems) {
     std::vector<std::shared_ptr<LoadedPlugin>> result;
     for (const auto& name : names()) {
         try {
+            if (std::string problem = probe(name); !problem.empty()) {
+                problems.push_back(problem);
+                continue;
+            }
             result.push_back(load(name));
         } catch (const std::exception& error) {
             problems.push_back(error.what());

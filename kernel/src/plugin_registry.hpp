@@ -43,8 +43,12 @@ public:
     // the file name, unknown kind, name not starting with its kind. Nothing of the plugin is
     // called before the ABI check. (Tested one by one with tests/plugins/broken/.)
     std::shared_ptr<LoadedPlugin> load(const std::string& name);
-    // Loads every plugin found; errors of single plugins are collected in `problems`.
+    // Loads every plugin found; errors of single plugins are collected in `problems`. Each library
+    // is first probed in a child process (probe()): one that crashes when opened, or whose
+    // schema() or constructor throws or crashes, is a problem naming it, not a crash of the listing.
     std::vector<std::shared_ptr<LoadedPlugin>> load_all(std::vector<std::string>& problems);
+    // In a child process: load(name), schema(), one instance. The problem found, or "".
+    std::string probe(const std::string& name);
 
     static std::vector<std::filesystem::path> default_directories();
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "activity.hpp"
 #include "node_context.hpp"
 #include "tribosim/errors.hpp"
 
@@ -176,15 +177,21 @@ private:
     void run_node(ModelNode& node) {
         NodeStats& stats = result_.node_stats[node.spec.id];
         Context context(store_, model_, node, state_, stats, result_, wanted_, *node_loggers_.at(node.spec.id));
-        if (auto reason = node.process->skip_reason(context)) {
-            ++stats.skipped;
-            stats.skip_reason = *reason;
-            logger_->debug("{}: skipped: {}", node.spec.id, *reason);
-            for (auto* observer : options_.observers) observer->node_skipped(node.spec.id, *reason);
-            return;
-        }
+        const char* phase = "skip_reason()";
+        set_activity("node '%s' (%s) in %s", node.spec.id.c_str(), node.spec.plugin.c_str(), phase);
         auto node_start = Clock::now();
         try {
+            if (auto reason = node.process->skip_reason(context)) {
+                ++stats.skipped;
+                stats.skip_reason = *reason;
+                logger_->debug("{}: skipped: {}", node.spec.id, *reason);
+                for (auto* observer : options_.observers) observer->node_skipped(node.spec.id, *reason);
+                set_activity("kernel, after node '%s'", node.spec.id.c_str());
+                return;
+            }
+            phase = "run()";
+            set_activity("node '%s' (%s) in %s", node.spec.id.c_str(), node.spec.plugin.c_str(), phase);
+            node_start = Clock::now();
             node.process->run(context);
         } catch (const ConvergenceError& error) {
             stats.seconds += seconds_since(node_start);
@@ -201,7 +208,12 @@ private:
                           node.spec.id + " (" + node.spec.plugin + "): internal error: " + error.what());
         } catch (const std::exception& error) {
             throw RunStop(RunStatus::failed, node.spec.id + " (" + node.spec.plugin + ") failed: " + error.what());
+        } catch (...) {
+            // `throw 42` or any other type: still an error of this node, never std::terminate
+            throw RunStop(RunStatus::failed, node.spec.id + " (" + node.spec.plugin + ") failed in " + phase +
+                                                 ": it threw an exception that is not a std::exception");
         }
+        set_activity("kernel, after node '%s'", node.spec.id.c_str());
         stats.seconds += seconds_since(node_start);
         ++stats.runs;
     }

@@ -423,12 +423,14 @@ void check_sweep(const json& sweep, Diagnostics& diagnostics) {
     };
     if (const json* grid = checker.get("grid")) check_values(*grid, "sweep.grid");
     if (const json* bisect = checker.get("bisect")) {
-        ObjectChecker b(*bisect, "sweep.bisect", diagnostics, {"path", "low", "high", "resolution", "until"});
+        ObjectChecker b(*bisect, "sweep.bisect", diagnostics,
+                        {"path", "low", "high", "resolution", "until", "not_converged"});
         b.string("path", true);
         auto low = b.number("low", true, "");
         auto high = b.number("high", true, "");
         b.number("resolution", true, "", 0.0, std::numeric_limits<double>::infinity(), true);
         b.string("until", true);
+        b.string("not_converged", false, {"undetermined", "failed"});  // a point that did not converge
         if (low && high && !(*low < *high)) diagnostics.error("sweep.bisect", "'low' must be below 'high'");
     }
     if (const json* over = checker.get("over")) check_values(*over, "sweep.over");

@@ -15,6 +15,7 @@ target_compile_definitions(criterion_test_threshold PRIVATE TEST_WEAR_KIND=2)
 # Broken on purpose: one per refusal path, in a folder of their own (broken/).
 add_subdirectory(broken)
 set(TRIBOSIM_BROKEN_PLUGIN_DIR ${TRIBOSIM_BROKEN_PLUGIN_DIR} PARENT_SCOPE)
+set(TRIBOSIM_FAULTY_PLUGIN_DIR ${TRIBOSIM_FAULTY_PLUGIN_DIR} PARENT_SCOPE)
 # The same plugin name in a second folder: a duplicate the loader must report.
 set(duplicate_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins_duplicate)
 set(TRIBOSIM_DUPLICATE_PLUGIN_DIR ${duplicate_plugin_dir} PARENT_SCOPE)
@@ -23,4 +24,5 @@ target_link_libraries(duplicate_test_constant PRIVATE tribosim::sdk)
 set_target_properties(duplicate_test_constant PROPERTIES PREFIX "" OUTPUT_NAME surface.test_constant
                       LIBRARY_OUTPUT_DIRECTORY ${duplicate_plugin_dir})
 add_custom_target(test_plugins DEPENDS surface_test_constant contact_test_linear contact_test_input_error thermal_test_map
-                  friction_test_map wear_test_uniform criterion_test_threshold broken_test_plugins duplicate_test_constant)
+                  friction_test_map wear_test_uniform criterion_test_threshold broken_test_plugins faulty_test_plugins
+                  duplicate_test_constant)

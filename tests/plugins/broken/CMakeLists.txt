@@ -29,3 +29,19 @@ target_compile_definitions(surface_test_throwing_run PRIVATE THROW_IN_CONSTRUCTO
 file(MAKE_DIRECTORY ${broken_plugin_dir})
 file(WRITE ${broken_plugin_dir}/contact.test_not_a_library.so "not an ELF file\n")
 add_custom_target(broken_test_plugins DEPENDS ${broken_plugin_targets})
+# Plugins that fail at run time the way careless code does (faulty.cpp, FAULT selects), in a
+# folder of their own: one of them crashes whoever opens its library, so listing the broken
+# folder above stays possible in-process.
+set(faulty_plugin_dir ${CMAKE_BINARY_DIR}/test_plugins_faulty)
+set(TRIBOSIM_FAULTY_PLUGIN_DIR ${faulty_plugin_dir} PARENT_SCOPE)
+set(faulty_plugin_targets "")
+foreach(fault IN ITEMS throw_int_constructor:1 throw_int_configure:2 throw_int_run:3 segfault_run:4 exit_run:5
+                       schema_throws:6 crash_on_load:7 slow:8)
+  string(REPLACE ":" ";" parts ${fault})
+  list(GET parts 0 fault_name)
+  list(GET parts 1 fault_number)
+  tribosim_add_plugin(surface.test_${fault_name} SOURCES faulty.cpp OUTPUT_DIRECTORY ${faulty_plugin_dir})
+  target_compile_definitions(surface_test_${fault_name} PRIVATE FAULT=${fault_number})
+  list(APPEND faulty_plugin_targets surface_test_${fault_name})
+endforeach()
+add_custom_target(faulty_test_plugins DEPENDS ${faulty_plugin_targets})
