@@ -11,6 +11,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TRIBOSIM_BUILD_TESTS "Build the test suite" ON)
+# AddressSanitizer (leak detection included) and UndefinedBehaviorSanitizer, every target; undefined
+# behaviour aborts (no recovery) so that a test that hits it fails. Use a build folder of its own
+# (docs/performance.md, "Sanitizers").
+option(TRIBOSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(TRIBOSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

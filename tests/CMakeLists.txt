@@ -64,3 +64,38 @@ add_test(NAME plugin_readmes COMMAND plugin_readme_tests)
 add_test(NAME quick_start_wear_law
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quick_start/run.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(quick_start_wear_law PROPERTIES LABELS "install")
+
+# Runs and plugins that fail: plugin faults, isolated points, killed, failed and concurrent runs,
+# non-convergence in a bisection (tests/plugins/broken/faulty.cpp).
+add_executable(robust_runs_tests kernel/test_robust_runs.cpp)
+target_link_libraries(robust_runs_tests PRIVATE tribosim_cli_support tribosim_catch_main)
+target_compile_definitions(robust_runs_tests PRIVATE TRIBOSIM_FAULTY_PLUGIN_DIR="${TRIBOSIM_FAULTY_PLUGIN_DIR}")
+add_dependencies(robust_runs_tests tribosim test_plugins)
+add_test(NAME robust_runs COMMAND robust_runs_tests)
+set_tests_properties(robust_runs PROPERTIES LABELS "kernel")
+
+# A bounded random-mutation test of the workflow reader and the expression parser (fixed seed).
+add_executable(input_fuzz_tests kernel/test_input_fuzz.cpp)
+target_link_libraries(input_fuzz_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
+target_include_directories(input_fuzz_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
+add_test(NAME input_fuzz COMMAND input_fuzz_tests)
+set_tests_properties(input_fuzz PROPERTIES LABELS "kernel")
+
+# With TRIBOSIM_SANITIZE: the tests of the parts that read user input (workflow reader and
+# expressions, plugin loader, surface files, run folders, plugin faults, the fuzz test) as one
+# target that needs no physics plugin but surface.measured, for the sanitized step of CI
+# (.ci/run; docs/performance.md, "Sanitizers"). The loader and JSON tests also run, unsanitized,
+# inside kernel_tests.
+if(TRIBOSIM_SANITIZE)
+  add_executable(input_reader_tests kernel/test_json_util.cpp kernel/test_plugin_loader.cpp)
+  target_link_libraries(input_reader_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
+  add_dependencies(input_reader_tests tribosim test_plugins)
+  add_test(NAME input_reader COMMAND input_reader_tests)
+  # the FFTW plan cache freed at exit: LeakSanitizer finds no plan left
+  add_executable(convolution_tests sdk/test_convolution.cpp)
+  target_link_libraries(convolution_tests PRIVATE tribosim::sdk tribosim::numerics tribosim_catch_main)
+  target_include_directories(convolution_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  add_test(NAME convolution COMMAND convolution_tests)
+  add_custom_target(sanitized_input_tests DEPENDS input_reader_tests input_fuzz_tests robust_runs_tests tribosim
+                                                  test_plugins surface_measured_tests convolution_tests)
+endif()

@@ -252,11 +252,20 @@ void write_text_fd(int fd, const char* text) {
 
 // SIGINT / SIGTERM: points' processes killed, the partial folder renamed to
 // <out>.interrupted-<pid> (INCOMPLETE says why), exit code 128 + signal (130, 143).
+std::atomic<bool> stopping{false};  // set by the handler: no new point is started
+
 extern "C" void on_interrupt(int signal_number) {
+    stopping = true;
+    // a snapshot: a slot freed meanwhile may be taken by a child that a worker forks next (that
+    // worker sees `stopping` and kills it itself)
+    pid_t killed[kMaxChildren];
+    int count = 0;
     for (auto& child : live_children)
-        if (pid_t pid = child.load(); pid > 0) ::kill(pid, SIGKILL);
-    for (auto& child : live_children)
-        if (pid_t pid = child.load(); pid > 0) ::waitpid(pid, nullptr, 0);
+        if (pid_t pid = child.load(); pid > 0) {
+            ::kill(pid, SIGKILL);
+            killed[count++] = pid;
+        }
+    for (int i = 0; i < count; ++i) ::waitpid(killed[i], nullptr, 0);
     const char* why = signal_number == SIGINT ? "interrupted by SIGINT" : "terminated by SIGTERM";
     const char* kept = RunFolder::abandon_live(true, why);
     write_text_fd(2, "\nerror: run ");
@@ -372,8 +381,14 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
     if (shared) std::strcpy(shared, "the kernel, before the model was built");
     pid_t pid;
     int slot = -1;
+    const pid_t parent = ::getpid();
     {
         std::lock_guard lock(process_mutex());
+        if (stopping) {
+            if (shared) ::munmap(shared, kActivitySize);
+            point.message = "not run: the run is being interrupted";
+            return point;
+        }
         std::fflush(nullptr);  // nothing buffered in the parent is written twice
         pid = ::fork();
         if (pid == 0) {
@@ -381,6 +396,7 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
             for (int signal_number : {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
                 ::signal(signal_number, SIG_DFL);
             ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+            if (::getppid() != parent) _exit(kExitFailure);  // the parent ended before prctl
             process_role = static_cast<int>(Role::point_child);
             for (auto& child : live_children) child = 0;
             use_activity_buffer(shared);
@@ -406,6 +422,7 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
                 pid_t expected = 0;
                 if (live_children[i].compare_exchange_strong(expected, pid)) slot = i;
             }
+        if (pid > 0 && stopping) ::kill(pid, SIGKILL);  // forked while the handler ran
     }
     if (pid < 0) {
         if (shared) ::munmap(shared, kActivitySize);

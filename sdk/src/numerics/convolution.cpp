@@ -30,7 +30,8 @@ int transform_threads = 1;
 double planner_time_limit = default_planner_time_limit;
 
 // In-place r2c / c2r plans of one padded shape, shared by all Convolution objects of that
-// shape. Never destroyed: plugin libraries may still execute them during static destruction.
+// shape. Destroyed at exit (PlanCache), so that LeakSanitizer sees every plan freed; plans are
+// executed only while a model runs, never from a static destructor.
 // With zero padding in x only the first `data_rows` rows of the input are non-zero and only
 // those of the output are used: the row transforms (along y) are done for those rows alone and
 // the column transforms (along x) for all columns, 3/4 of the work of the full 2D transforms.
@@ -43,8 +44,22 @@ struct PlanPair {
     fftw_plan rows_backward = nullptr;  // c2r along y of the data rows
 };
 
+struct PlanCache {
+    std::map<std::tuple<int, int, int, unsigned, int>, PlanPair> plans;
+    PlanCache() = default;
+    PlanCache(const PlanCache&) = delete;
+    PlanCache& operator=(const PlanCache&) = delete;
+    ~PlanCache() {  // at exit, one thread left: no lock (the planner mutex may be gone already)
+        for (auto& [key, pair] : plans)
+            for (fftw_plan plan : {pair.forward, pair.backward, pair.rows_forward, pair.columns_forward,
+                                   pair.columns_backward, pair.rows_backward})
+                if (plan != nullptr) fftw_destroy_plan(plan);
+    }
+};
+
 const PlanPair& plans_for(int padded_nx, int padded_ny, int data_rows) {
-    static std::map<std::tuple<int, int, int, unsigned, int>, PlanPair> cache;
+    static PlanCache plan_cache;
+    auto& cache = plan_cache.plans;
     std::lock_guard<std::mutex> lock(planner_mutex());
     const auto key = std::make_tuple(padded_nx, padded_ny, data_rows, planner_flags, transform_threads);
     auto it = cache.find(key);
