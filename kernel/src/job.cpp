@@ -376,6 +376,9 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
         return point;
     }
     const fs::path result_file = folder / ".point-result.json";
+    // FFTW plans measured in the child come back as wisdom, so that later points (and the saved
+    // wisdom file) do not measure them again
+    const fs::path wisdom_file = folder / ".point-wisdom";
     void* mapping = ::mmap(nullptr, kActivitySize, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     char* shared = mapping == MAP_FAILED ? nullptr : static_cast<char*>(mapping);
     if (shared) std::strcpy(shared, "the kernel, before the model was built");
@@ -409,6 +412,7 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
             }
             bool written = false;
             try {
+                numerics::export_wisdom(wisdom_file.string());
                 std::ofstream out(result_file);
                 out << point_json(result).dump();
                 written = static_cast<bool>(out);
@@ -453,6 +457,11 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
                         " and no result while running " + activity + " (a plugin called _exit()?)";
     }
     fs::remove(result_file, error);
+    if (fs::exists(wisdom_file, error)) {
+        std::lock_guard lock(process_mutex());  // the planner lock is never held across a fork
+        numerics::import_wisdom(wisdom_file.string());
+    }
+    fs::remove(wisdom_file, error);
     if (fs::is_empty(folder, error)) fs::remove(folder, error);
     return point;
 }

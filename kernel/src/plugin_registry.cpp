@@ -1,5 +1,6 @@
 #include "plugin_registry.hpp"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
@@ -149,6 +150,8 @@ std::string PluginRegistry::probe(const std::string& name) {
     }
     if (pid == 0) {
         ::close(channel[0]);
+        // a crash is reported by its signal, not by a handler of the parent (or a sanitizer)
+        for (int signal_number : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(signal_number, SIG_DFL);
         std::string problem;
         try {
             auto plugin = load(name);

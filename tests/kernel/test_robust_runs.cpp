@@ -331,3 +331,16 @@ TEST_CASE("bisection: a point that did not converge is undetermined (default) or
     CHECK(bad.exit_code == 2);
     CHECK_THAT(bad.output, Catch::Contains("sweep.bisect.not_converged"));
 }
+
+TEST_CASE("bisection: an `until` scalar that no point produces is bad input naming sweep.bisect.until") {
+    const fs::path out = fresh_directory("bisect_until_typo") + "/run";
+    CliResult result =
+        run_tribosim(run_base(out.string(),
+                              "--set 'sweep={\"bisect\": {\"path\": \"parameters.load\", \"low\": 10, \"high\": 400, "
+                              "\"resolution\": 10, \"until\": \"limit.faild\"}}'"),
+                     kPlugins);
+    INFO(result.output);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Catch::Contains("sweep.bisect.until: the scalar 'limit.faild' was not produced"));
+    CHECK_THAT(result.output, Catch::Contains("limit.failed"));  // what the point does give
+}
