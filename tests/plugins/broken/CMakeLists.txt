@@ -42,6 +42,8 @@ foreach(fault IN ITEMS throw_int_constructor:1 throw_int_configure:2 throw_int_r
   list(GET parts 1 fault_number)
   tribosim_add_plugin(surface.test_${fault_name} SOURCES faulty.cpp OUTPUT_DIRECTORY ${faulty_plugin_dir})
   target_compile_definitions(surface_test_${fault_name} PRIVATE FAULT=${fault_number})
+  # their crashes are the point: not turned into sanitizer reports under TRIBOSIM_SANITIZE
+  target_compile_options(surface_test_${fault_name} PRIVATE -fno-sanitize=all)
   list(APPEND faulty_plugin_targets surface_test_${fault_name})
 endforeach()
 add_custom_target(faulty_test_plugins DEPENDS ${faulty_plugin_targets})
