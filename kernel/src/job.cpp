@@ -175,11 +175,23 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     return result;
 }
 
+// Recursive: a worker holds it for its whole job (parallel_for), released only while it waits
+// for its point's process, so that no parent thread allocates while another forks (an allocator
+// without fork handlers, as AddressSanitizer's, would otherwise hand a child a held lock).
+std::recursive_mutex& process_mutex() {
+    static std::recursive_mutex mutex;
+    return mutex;
+}
+thread_local std::unique_lock<std::recursive_mutex>* worker_lock = nullptr;
+
 // Runs jobs 0..count-1 on `threads` threads.
 void parallel_for(int count, int threads, const std::function<void(int)>& job) {
     std::atomic<int> next{0};
     auto worker = [&] {
+        std::unique_lock lock(process_mutex());
+        worker_lock = &lock;
         for (int i = next++; i < count; i = next++) job(i);
+        worker_lock = nullptr;
     };
     std::vector<std::thread> pool;
     int n = std::max(1, std::min(threads, count));
@@ -202,11 +214,6 @@ struct PointResult {
 // Worker threads fork; everything the parent's threads do while a child may be forked (fork
 // itself and logging to the run's sinks) holds process_mutex(), so that a child never inherits a
 // lock held by another thread. The parent's threads load no plugin and plan no FFT meanwhile.
-
-std::mutex& process_mutex() {
-    static std::mutex mutex;
-    return mutex;
-}
 
 // Children alive, for the SIGINT / SIGTERM handler (which kills them before it keeps the folder).
 constexpr int kMaxChildren = 256;
@@ -434,8 +441,10 @@ PointResult run_isolated(const fs::path& folder, const std::function<PointResult
         return point;
     }
     int status = 0;
+    if (worker_lock) worker_lock->unlock();  // the only time a worker runs beside a fork
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
+    if (worker_lock) worker_lock->lock();
     if (slot >= 0) live_children[slot] = 0;
     const std::string activity = shared ? std::string(shared) : std::string("unknown");
     if (shared) ::munmap(shared, kActivitySize);
