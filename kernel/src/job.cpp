@@ -187,14 +187,18 @@ thread_local std::unique_lock<std::recursive_mutex>* worker_lock = nullptr;
 // Runs jobs 0..count-1 on `threads` threads.
 void parallel_for(int count, int threads, const std::function<void(int)>& job) {
     std::atomic<int> next{0};
+    const int n = std::max(1, std::min(threads, count));
+    std::atomic<int> started{0};
     auto worker = [&] {
+        // every thread fully started (its start-up allocates) before the first fork
+        ++started;
+        while (started.load() < n) std::this_thread::yield();
         std::unique_lock lock(process_mutex());
         worker_lock = &lock;
         for (int i = next++; i < count; i = next++) job(i);
         worker_lock = nullptr;
     };
     std::vector<std::thread> pool;
-    int n = std::max(1, std::min(threads, count));
     for (int t = 1; t < n; ++t) pool.emplace_back(worker);
     worker();
     for (auto& thread : pool) thread.join();
