@@ -397,13 +397,14 @@ void read_outputs(const json& value, OutputRequest& outputs, Diagnostics& diagno
 // sweep.bisect, or the bisection of a map's transition line: the bisected path, its range, the
 // resolution and the criterion scalar.
 void check_bisect(const json& bisect, const std::string& path, Diagnostics& diagnostics) {
-    ObjectChecker b(bisect, path, diagnostics, {"path", "low", "high", "resolution", "until"});
+    ObjectChecker b(bisect, path, diagnostics, {"path", "low", "high", "resolution", "until", "not_converged"});
     if (!b.ok()) return;
     b.string("path", true);
     auto low = b.number("low", true, "");
     auto high = b.number("high", true, "");
     auto resolution = b.number("resolution", true, "", 0.0, std::numeric_limits<double>::infinity(), true);
     b.string("until", true);
+    b.string("not_converged", false, {"undetermined", "failed"});  // a point that did not converge
     if (low && high && !(*low < *high)) {
         diagnostics.error(path, "'low' must be below 'high'");
     } else if (low && high && resolution) {
