@@ -12,6 +12,7 @@
 #include "tribosim/numerics/field_statistics.hpp"
 #include "tribosim/numerics/layer_growth.hpp"
 #include "tribosim/numerics/layer_plasticity.hpp"
+#include "tribosim/numerics/layer_source.hpp"
 #include "tribosim/sdk.hpp"
 
 namespace {
@@ -70,23 +71,7 @@ public:
 
     void configure(const Params& params, const Scene& scene) override {
         growth_ = &params.node<GrowthModel>("growth");
-        material_ = params.has_node("layer_material") ? &params.node<LayerMaterial>("layer_material") : nullptr;
-        if (material_ != nullptr) {
-            for (const char* key : {"layer_youngs_modulus", "layer_yield_stress"})
-                if (params.number(key) != 0.0)
-                    throw ParameterError(key, "give either `layer_material` or the layer_* constants, not both");
-        } else {
-            constant_.youngs_modulus = params.number("layer_youngs_modulus");
-            constant_.yield_stress = params.number("layer_yield_stress");
-            constant_.poisson_ratio = params.number("layer_poisson_ratio");
-            if (!(constant_.youngs_modulus > 0.0))
-                throw ParameterError("layer_youngs_modulus", "must be positive without a `layer_material` node");
-            if (!(constant_.yield_stress > 0.0))
-                throw ParameterError("layer_yield_stress", "must be positive without a `layer_material` node");
-            if (!(constant_.poisson_ratio < 0.5))
-                throw ParameterError("layer_poisson_ratio",
-                                     "must be below 0.5 (an incompressible layer has no Lame lambda)");
-        }
+        layer_.configure(params);
         balance_thickness_ = params.number("balance_thickness");
         track_length_ = params.number("track_length");
         contact_length_ = params.number("apparent_contact_length");
@@ -178,7 +163,7 @@ public:
                 const numerics::StressTensor bulk_stress{(*stress[0])(c), (*stress[1])(c), (*stress[2])(c),
                                                          (*stress[3])(c), (*stress[4])(c), (*stress[5])(c)};
                 const double t = temperature != nullptr ? (*temperature)(c) : bath_temperature_;
-                const LayerProperties layer = material_ != nullptr ? material_->properties(p, t) : constant_;
+                const LayerProperties layer = layer_.properties(p, t);
                 const numerics::LayerState state =
                     numerics::layer_return(bulk_stress, p, layer_friction_ * p, 0.0, bulk_, layer, form_);
                 strain(c) = state.plastic_strain_zz;
@@ -193,7 +178,7 @@ public:
                     std::max(max_indentation, numerics::layer_indentation(state.plastic_strain_zz, balance_thickness_));
             }
         } catch (const std::invalid_argument& error) {  // E <= 0 or nu outside (-1, 0.5) from the material
-            throw InputError(material_ != nullptr ? "layer_material" : "layer_youngs_modulus", error.what());
+            throw InputError(layer_.key(), error.what());
         }
         const double mean = load > 0.0 ? weighted / load : low_friction_;  // sum mu p / sum p
         set_scalars(context, mean,
@@ -258,8 +243,7 @@ private:
     }
 
     const GrowthModel* growth_ = nullptr;
-    const LayerMaterial* material_ = nullptr;
-    LayerProperties constant_;
+    numerics::LayerSource layer_;  // the layer_material node or the layer_* constants
     numerics::IsotropicElasticity bulk_;
     numerics::LayerStressForm form_ = numerics::LayerStressForm::thesis;
     numerics::GrowthAllowance allowance_ = numerics::GrowthAllowance::from_zero;

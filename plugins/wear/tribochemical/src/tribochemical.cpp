@@ -14,6 +14,7 @@
 
 #include "tribosim/numerics/field_statistics.hpp"
 #include "tribosim/numerics/layer_plasticity.hpp"
+#include "tribosim/numerics/layer_source.hpp"
 #include "tribosim/numerics/tribochemical_wear.hpp"
 #include "tribosim/numerics/wear_distribution.hpp"
 #include "tribosim/sdk.hpp"
@@ -71,23 +72,7 @@ public:
     }
 
     void configure(const Params& params, const Scene& scene) override {
-        material_ = params.has_node("layer_material") ? &params.node<LayerMaterial>("layer_material") : nullptr;
-        if (material_ != nullptr) {
-            for (const char* key : {"layer_youngs_modulus", "layer_yield_stress"})
-                if (params.number(key) != 0.0)
-                    throw ParameterError(key, "give either `layer_material` or the layer_* constants, not both");
-        } else {
-            constant_.youngs_modulus = params.number("layer_youngs_modulus");
-            constant_.yield_stress = params.number("layer_yield_stress");
-            constant_.poisson_ratio = params.number("layer_poisson_ratio");
-            if (!(constant_.youngs_modulus > 0.0))
-                throw ParameterError("layer_youngs_modulus", "must be positive without a `layer_material` node");
-            if (!(constant_.yield_stress > 0.0))
-                throw ParameterError("layer_yield_stress", "must be positive without a `layer_material` node");
-            if (!(constant_.poisson_ratio < 0.5))
-                throw ParameterError("layer_poisson_ratio",
-                                     "must be below 0.5 (an incompressible layer has no Lame lambda)");
-        }
+        layer_.configure(params);
         balance_thickness_ = params.number("balance_thickness");
         layer_friction_ = params.number("layer_friction");
         stress_form_ = numerics::layer_stress_form_from_string(params.string("stress_form"));
@@ -152,7 +137,7 @@ public:
                 const numerics::StressTensor bulk_stress{(*stress[0])(c), (*stress[1])(c), (*stress[2])(c),
                                                          (*stress[3])(c), (*stress[4])(c), (*stress[5])(c)};
                 const double t = temperature != nullptr ? (*temperature)(c) : bulk_temperature_;
-                const LayerProperties layer = material_ != nullptr ? material_->properties(p, t) : constant_;
+                const LayerProperties layer = layer_.properties(p, t);
                 const numerics::LayerState state =
                     numerics::layer_return(bulk_stress, p, layer_friction_ * p, 0.0, bulk_, layer, stress_form_);
                 // the layer cannot lose more than its thickness in one instance
@@ -166,7 +151,7 @@ public:
                 height_sum += rate_(c);
             }
         } catch (const std::invalid_argument& error) {  // E <= 0 or nu outside (-1, 0.5) from the material
-            throw InputError(material_ != nullptr ? "layer_material" : "layer_youngs_modulus", error.what());
+            throw InputError(layer_.key(), error.what());
         }
         if (contact_cells == 0 || !(length > 0.0)) {
             // nothing in contact (l = 0): no contact instance, no wear, K = k = 0
@@ -234,8 +219,7 @@ private:
         }
     }
 
-    const LayerMaterial* material_ = nullptr;
-    LayerProperties constant_;
+    numerics::LayerSource layer_;  // the layer_material node or the layer_* constants
     numerics::IsotropicElasticity bulk_;
     numerics::LayerStressForm stress_form_ = numerics::LayerStressForm::thesis;
     numerics::InstanceHeightForm height_form_ = numerics::InstanceHeightForm::integral;
