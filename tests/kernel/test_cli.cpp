@@ -387,6 +387,25 @@ TEST_CASE("every subcommand answers --help and -h with its usage, and does nothi
     }
 }
 
+TEST_CASE("bench running-in runs the running-in study through the kernel and reports one JSON object") {
+    const std::string workflow = std::string(TRIBOSIM_SOURCE_DIR) + "/workflows/studies/running_in_rough.json";
+    CliResult result = run_tribosim(
+        "bench running-in --size 16 --depth 8 --cycles 1 --steps 4 --threads 1 --workflow " + shell_quote(workflow));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    const std::size_t start = result.output.find('{'), end = result.output.rfind('}');
+    REQUIRE(start != std::string::npos);
+    const json report = json::parse(result.output.substr(start, end - start + 1));
+    CHECK(report["benchmark"] == "running-in");
+    CHECK(report["status"] == "ok");
+    CHECK(report["contact_solves"].get<double>() >= 4.0);  // at least one per increment
+    CHECK(report["contact_share"].get<double>() > 0.5);    // the SAM solves dominate
+    CHECK(report["wear_volume"].get<double>() > 0.0);
+    CHECK(report["mean_friction_at_last_peak"].get<double>() > 0.1);
+    // a missing workflow is bad input, not a crash
+    CHECK(run_tribosim("bench running-in --workflow /no/such.json").exit_code == 2);
+}
+
 TEST_CASE("tribosim --help documents --set PATH=JSON and the plugin-path separator") {
     CliResult result = run_tribosim("--help");
     CHECK(result.exit_code == 0);

@@ -85,6 +85,18 @@ int bench_running_in(const tribosim::bench::Options& options) {
         std::ifstream in(out / "summary.json");
         summary = json::parse(in);
     }
+    // the friction at the peak load of the last cycle (the run ends unloaded, at mu_low)
+    double peak_friction = 0.0;
+    if (std::ifstream cycles{out / "cycles.csv"}) {
+        std::string header, line, last;
+        std::getline(cycles, header);
+        while (std::getline(cycles, line))
+            if (!line.empty()) last = line;
+        std::istringstream names(header), values(last);
+        std::string name, value;
+        while (std::getline(names, name, ',') && std::getline(values, value, ','))
+            if (name == "friction.mean_friction@peak") peak_friction = std::stod(value);
+    }
     std::error_code ignored;
     fs::remove_all(out, ignored);
 
@@ -103,14 +115,13 @@ int bench_running_in(const tribosim::bench::Options& options) {
         "\"wall_seconds\": %.4g, \"cpu_seconds\": %.4g, \"target_seconds\": 600, \"seconds_per_increment\": %.4g, "
         "\"contact_solves\": %.0f, \"seconds_per_contact_solve\": %.4g, \"contact_share\": %.4f, "
         "\"friction_share\": %.4f, \"wear_share\": %.4f, \"kernel_share\": %.4f, \"wear_volume\": %.6g, "
-        "\"specific_wear_rate\": %.6g, \"mean_friction\": %.5g, \"peak_memory_bytes\": %lld}\n",
+        "\"specific_wear_rate\": %.6g, \"mean_friction_at_last_peak\": %.5g, \"peak_memory_bytes\": %lld}\n",
         workflow.string().c_str(), size, depth, cycles, steps, threads, code,
         summary.value("status", std::string("none")).c_str(), wall, cpu, wall / increments, solves,
         solves > 0.0 ? contact / solves : 0.0, total > 0.0 ? contact / total : 0.0,
         total > 0.0 ? friction / total : 0.0, total > 0.0 ? wear / total : 0.0,
         total > 0.0 ? (total - contact - friction - wear) / total : 0.0, number_at(scalars, "wear.wear_volume"),
-        number_at(scalars, "wear.specific_wear_rate"), number_at(scalars, "friction.mean_friction"),
-        tribosim::bench::peak_memory_bytes());
+        number_at(scalars, "wear.specific_wear_rate"), peak_friction, tribosim::bench::peak_memory_bytes());
     return code;
 }
 
