@@ -277,6 +277,18 @@ extern "C" void on_interrupt(int signal_number) {
             killed[count++] = pid;
         }
     for (int i = 0; i < count; ++i) ::waitpid(killed[i], nullptr, 0);
+    // A worker that passed its `stopping` check just before may be forking a point now; its
+    // child, registered a moment later, would go on writing into the folder renamed below and
+    // recreate its old path. Give such forks time to register, and end them too.
+    for (int round = 0; round < 10; ++round) {
+        timespec pause{0, 10'000'000};
+        ::nanosleep(&pause, nullptr);
+        for (auto& child : live_children)
+            if (pid_t pid = child.load(); pid > 0) {
+                ::kill(pid, SIGKILL);
+                ::waitpid(pid, nullptr, 0);  // -1 at once when its worker has reaped it
+            }
+    }
     const char* why = signal_number == SIGINT ? "interrupted by SIGINT" : "terminated by SIGTERM";
     const char* kept = RunFolder::abandon_live(true, why);
     write_text_fd(2, "\nerror: run ");
