@@ -24,4 +24,11 @@ const Field& surface_layer(const NodeContext& context, const std::string& name) 
                      "or `surface_layer` true)");
 }
 
+std::array<const Field*, 6> surface_stress(const NodeContext& context) {
+    std::array<const Field*, 6> stress{};
+    for (std::size_t c = 0; c < kStressFieldNames.size(); ++c)
+        stress[c] = &surface_layer(context, kStressFieldNames[c]);
+    return stress;
+}
+
 }  // namespace tribosim

@@ -19,8 +19,6 @@ namespace {
 
 inline const char* const kPlasticStrainNames[6] = {"plastic_strain.xx", "plastic_strain.yy", "plastic_strain.zz",
                                                    "plastic_strain.xy", "plastic_strain.xz", "plastic_strain.yz"};
-inline const char* const kStressNames[6] = {"stress.xx", "stress.yy", "stress.zz",
-                                            "stress.xy", "stress.xz", "stress.yz"};
 
 class SamContact final : public ContactModel {
 public:
@@ -140,7 +138,7 @@ public:
                                         "equivalent_plastic_strain",
                                         "von_mises"};
         writes.insert(writes.end(), std::begin(kPlasticStrainNames), std::end(kPlasticStrainNames));
-        writes.insert(writes.end(), std::begin(kStressNames), std::end(kStressNames));
+        writes.insert(writes.end(), std::begin(kStressFieldNames), std::end(kStressFieldNames));
         // wear is read from the previous increment, so a wear law reading this node's plastic
         // strain and writing the wear depth forms no cycle (running-in, Papers E and F)
         return {.optional_reads = optional_reads, .lagged_reads = worn_fields_, .writes = writes};
@@ -349,13 +347,13 @@ void SamContact::write_outputs(NodeContext& context, const numerics::SamResult& 
     volume("equivalent_plastic_strain", state_.equivalent_plastic_strain);
     volume("von_mises", solver_->von_mises());
     bool stress_wanted = false;
-    for (const char* name : kStressNames) stress_wanted = stress_wanted || context.wanted(name);
+    for (const char* name : kStressFieldNames) stress_wanted = stress_wanted || context.wanted(name);
     if (stress_wanted) {  // the surface stress for a layer model, only when something reads it
         numerics::SamSettings settings = settings_;
         settings.friction_field = friction;
         solver_->surface_stress(pressure_, settings, surface_stress_);
         for (int c = 0; c < 6; ++c) {
-            VolumeField& out = context.volume_output(kStressNames[c]);
+            VolumeField& out = context.volume_output(kStressFieldNames[c]);
             out.depths = {0.0};
             out.layers.assign(1, surface_stress_[static_cast<std::size_t>(c)]);
         }

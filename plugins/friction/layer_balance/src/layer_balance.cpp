@@ -19,9 +19,6 @@ namespace {
 
 using namespace tribosim;
 
-// The bulk stress components at the surface, in the order of numerics::StressTensor.
-constexpr std::array<const char*, 6> kStressNames = {"stress.xx", "stress.yy", "stress.zz",
-                                                     "stress.xy", "stress.xz", "stress.yz"};
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 class LayerBalance final : public FrictionLaw {
@@ -116,7 +113,7 @@ public:
     }
 
     NodeIo io() const override {
-        std::vector<std::string> inputs(kStressNames.begin(), kStressNames.end());
+        std::vector<std::string> inputs(kStressFieldNames.begin(), kStressFieldNames.end());
         inputs.insert(inputs.begin(), {"pressure", "contact_mask"});
         if (lagged_) {
             inputs.push_back(temperature_field_);
@@ -141,8 +138,7 @@ public:
         }
         const Field& pressure = on_grid(context.field("pressure"), grid_, "pressure");
         const Field& mask = on_grid(context.field("contact_mask"), grid_, "contact_mask");
-        std::array<const Field*, 6> stress{};
-        for (std::size_t c = 0; c < kStressNames.size(); ++c) stress[c] = &surface_layer(context, kStressNames[c]);
+        const std::array<const Field*, 6> stress = surface_stress(context);
         const Field* temperature = context.has_field(temperature_field_)
                                        ? &on_grid(context.field(temperature_field_), grid_, temperature_field_)
                                        : nullptr;
@@ -214,7 +210,7 @@ private:
 
     bool inputs_present(const NodeContext& context) const {
         if (!context.has_field("pressure") || !context.has_field("contact_mask")) return false;
-        for (const char* name : kStressNames)
+        for (const char* name : kStressFieldNames)
             if (!context.has_volume(name)) return false;
         return true;
     }

@@ -16,9 +16,6 @@ namespace {
 
 using numerics::kStressComponents;
 
-inline const char* const kComponentNames[kStressComponents] = {"stress.xx", "stress.yy", "stress.zz",
-                                                               "stress.xy", "stress.xz", "stress.yz"};
-
 class LoveStress final : public StressModel {
 public:
     static ParameterSchema schema() {
@@ -86,7 +83,7 @@ public:
     }
 
     NodeIo io() const override {
-        std::vector<std::string> writes(std::begin(kComponentNames), std::end(kComponentNames));
+        std::vector<std::string> writes(std::begin(kStressFieldNames), std::end(kStressFieldNames));
         writes.insert(writes.end(), {"von_mises", "principal_shear", "hydrostatic_stress"});
         if (yield_stress_ > 0.0) writes.emplace_back("above_yield");
         return {.reads = {"pressure"}, .optional_reads = {"shear_traction"}, .writes = writes};
@@ -121,7 +118,7 @@ public:
             return &volume;
         };
         for (int c = 0; c < kStressComponents; ++c)
-            if (VolumeField* out = prepare(kComponentNames[c])) out->layers = components_[c].layers;
+            if (VolumeField* out = prepare(kStressFieldNames[c])) out->layers = components_[c].layers;
         VolumeField* von_mises = prepare("von_mises");
         VolumeField* principal_shear = prepare("principal_shear");
         VolumeField* hydrostatic = prepare("hydrostatic_stress");
