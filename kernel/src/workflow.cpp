@@ -701,8 +701,12 @@ Workflow build_workflow(const fs::path& file, json raw, const std::vector<Overri
     }
     // null (e.g. --set sweep=null) means absent: run the workflow as one plain point
     if (const json* sweep = find_path(raw, "sweep"); sweep && !sweep->is_null()) {
-        check_sweep(*sweep, diagnostics);
         workflow.sweep = *sweep;
+        // null also means absent for the map's transition line (--set sweep.map.transition=null)
+        if (json* map = workflow.sweep.is_object() && workflow.sweep.contains("map") ? &workflow.sweep["map"] : nullptr;
+            map && map->is_object() && map->contains("transition") && (*map)["transition"].is_null())
+            map->erase("transition");
+        check_sweep(workflow.sweep, diagnostics);
     }
     if (const json* variants = find_path(raw, "variants"); variants && !variants->is_null()) {
         check_variants(*variants, diagnostics);

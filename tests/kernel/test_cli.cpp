@@ -406,6 +406,40 @@ TEST_CASE("bench running-in runs the running-in study through the kernel and rep
     CHECK(run_tribosim("bench running-in --workflow /no/such.json").exit_code == 2);
 }
 
+TEST_CASE("bench map runs the mild-wear map and its transition line and reports one JSON object") {
+    const std::string workflow = std::string(TRIBOSIM_SOURCE_DIR) + "/workflows/examples/mild_wear_map.json";
+    CliResult result =
+        run_tribosim("bench map --size 48 --increments 3 --threads 2 --workflow " + shell_quote(workflow));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    const std::size_t start = result.output.find('{'), end = result.output.rfind('}');
+    REQUIRE(start != std::string::npos);
+    const json report = json::parse(result.output.substr(start, end - start + 1));
+    CHECK(report["benchmark"] == "map");
+    CHECK(report["map_points"] == 24);                        // 4 loads x 6 speeds
+    CHECK(report["transition_evaluations"].get<int>() >= 4);  // at least one per load
+    CHECK(std::abs(report["map_share"].get<double>() + report["transition_share"].get<double>() - 1.0) < 1e-3);
+    CHECK(report["cpu_seconds"].get<double>() > 0.0);  // the points' processes are counted
+    // --no-transition runs the grid alone; bad sizes are refused before anything runs
+    const json grid_only = json::parse([&] {
+        CliResult r =
+            run_tribosim("bench map --size 48 --increments 2 --no-transition --workflow " + shell_quote(workflow));
+        return r.output.substr(r.output.find('{'), r.output.rfind('}') - r.output.find('{') + 1);
+    }());
+    CHECK(grid_only["transition_evaluations"] == 0);
+    CHECK(run_tribosim("bench map --size 99999999999999999999").exit_code == 2);
+    CHECK(run_tribosim("bench map --size 8").exit_code == 2);
+}
+
+TEST_CASE("bench stress: the shared-transform stress equals the per-component scheme") {
+    CliResult result = run_tribosim("bench stress --size 24 --layers 3 --repeats 1 --line");
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    const json report = json::parse(result.output.substr(result.output.find('{')));
+    CHECK(report["max_difference_vs_former"].get<double>() < 1e-14);
+    CHECK(run_tribosim("bench stress --layers 0").exit_code == 2);
+}
+
 TEST_CASE("tribosim --help documents --set PATH=JSON and the plugin-path separator") {
     CliResult result = run_tribosim("--help");
     CHECK(result.exit_code == 0);

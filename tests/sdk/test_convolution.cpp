@@ -119,6 +119,27 @@ TEST_CASE("FFT convolution matches direct summation", "[convolution]") {
             direct(grid, odd_kernel, in) + direct(grid, even_kernel, second) + direct(grid, odd_kernel, second);
         CHECK(relative_error(out, reference3) < 1e-12);
     }
+    SECTION("apply_many: three outputs of two inputs, each as apply_sum gives it") {
+        const KernelSpectrum even = convolution.spectrum(even_kernel);
+        const KernelSpectrum odd = convolution.spectrum(odd_kernel);
+        const Field second = random_field(grid, 7);
+        const KernelSpectrum* kernels[] = {&even, &odd, &odd, &even, &odd, &odd};
+        const Field* inputs[] = {&in, &second};
+        Field first_out, second_out, third_out;
+        Field* outputs[] = {&first_out, &second_out, &third_out};
+        convolution.apply_many(kernels, inputs, 2, outputs, 3);
+        for (int c = 0; c < 3; ++c) {
+            Field reference;
+            convolution.apply_sum({kernels[2 * c], kernels[2 * c + 1]}, {&in, &second}, reference);
+            CHECK((*outputs[c] - reference).abs().maxCoeff() <= 1e-15 * reference.abs().maxCoeff());
+        }
+        CHECK(relative_error(first_out, direct(grid, even_kernel, in) + direct(grid, odd_kernel, second)) < 1e-12);
+        // one input: the plain convolution of each kernel
+        const KernelSpectrum* single[] = {&odd, &even};
+        convolution.apply_many(single, inputs, 1, outputs, 2);
+        CHECK(relative_error(first_out, direct(grid, odd_kernel, in)) < 1e-12);
+        CHECK(relative_error(second_out, direct(grid, even_kernel, in)) < 1e-12);
+    }
 }
 
 TEST_CASE("Kernel given in the frequency domain", "[convolution]") {

@@ -134,8 +134,9 @@ struct Convolution::Impl {
     int real_stride = 0;  // 2 * complex_ny: row stride of the in-place real view
     std::size_t complex_count = 0;
     const PlanPair* plans = nullptr;
-    FftwBuffer buffer;              // transform work array (in place)
-    mutable FftwBuffer sum_buffer;  // spectral accumulator of apply_sum, made on first use
+    FftwBuffer buffer;                              // transform work array (in place)
+    mutable FftwBuffer sum_buffer;                  // spectral accumulator of apply_sum, made on first use
+    mutable std::vector<FftwBuffer> input_spectra;  // transformed inputs of apply_many, made on first use
 
     double* real() const { return reinterpret_cast<double*>(buffer.get()); }
 
@@ -389,6 +390,39 @@ void Convolution::apply_sum(const std::vector<const KernelSpectrum*>& kernels, c
         }
     }
     m.backward_and_store(out);
+}
+
+void Convolution::apply_many(const KernelSpectrum* const* kernels, const Field* const* inputs, std::size_t input_count,
+                             Field* const* outputs, std::size_t output_count) const {
+    const Impl& m = *impl_;
+    if (input_count == 0 || output_count == 0)
+        throw std::invalid_argument("Convolution::apply_many: need at least one input and one output");
+    for (std::size_t n = 0; n < input_count; ++n) m.check(*inputs[n]);
+    for (std::size_t k = 0; k < input_count * output_count; ++k) m.check(*kernels[k]);
+    while (m.input_spectra.size() < input_count) m.input_spectra.push_back(allocate(m.complex_count));
+    std::complex<double>* spectral = m.spectral();
+    for (std::size_t n = 0; n < input_count; ++n) {
+        m.load_and_forward(*inputs[n]);
+        std::copy(spectral, spectral + m.complex_count,
+                  reinterpret_cast<std::complex<double>*>(m.input_spectra[n].get()));
+    }
+    for (std::size_t c = 0; c < output_count; ++c) {
+        for (std::size_t n = 0; n < input_count; ++n) {
+            const KernelSpectrum& kernel = *kernels[c * input_count + n];
+            const auto* in = reinterpret_cast<const std::complex<double>*>(m.input_spectra[n].get());
+            const bool first = n == 0;
+            if (kernel.real_) {
+                const double* k = kernel.real_values_.data();
+                for (std::size_t f = 0; f < m.complex_count; ++f)
+                    spectral[f] = first ? in[f] * k[f] : spectral[f] + in[f] * k[f];
+            } else {
+                const std::complex<double>* k = kernel.values_.data();
+                for (std::size_t f = 0; f < m.complex_count; ++f)
+                    spectral[f] = first ? in[f] * k[f] : spectral[f] + in[f] * k[f];
+            }
+        }
+        m.backward_and_store(*outputs[c]);
+    }
 }
 
 std::string default_wisdom_path() {

@@ -273,8 +273,6 @@ SubsurfaceStress::SubsurfaceStress(const Grid& grid, std::vector<double> depths,
         for (int c = 0; c < kStressComponents; ++c)
             shear_kernels_[k][c] = convolution_.spectrum(shear.coefficients(static_cast<StressComponent>(c)));
     }
-    kernel_list_.resize(2, nullptr);
-    input_list_.resize(2, nullptr);
 }
 
 void SubsurfaceStress::compute_layer(int layer, const Field& pressure, const Field* shear,
@@ -286,19 +284,17 @@ void SubsurfaceStress::compute_layer(int layer, const Field& pressure, const Fie
         throw std::logic_error("subsurface stress: built without shear kernels but given a shear traction");
     if (shear != nullptr && (shear->rows() != g.nx || shear->cols() != g.ny))
         throw std::invalid_argument("subsurface stress: shear traction field does not match the grid");
+    // all six components from one transform of each input
+    std::array<const KernelSpectrum*, 2 * kStressComponents> kernels{};
+    std::array<Field*, kStressComponents> outputs{};
+    const Field* inputs[2] = {&pressure, shear};
+    const std::size_t input_count = shear == nullptr ? 1 : 2;
     for (int c = 0; c < kStressComponents; ++c) {
-        Field& out = stress[c];
-        if (out.rows() != g.nx || out.cols() != g.ny) out.resize(g.nx, g.ny);
-        if (shear == nullptr) {
-            convolution_.apply(pressure_kernels_[layer][c], pressure, out);
-        } else {
-            kernel_list_[0] = &pressure_kernels_[layer][c];
-            kernel_list_[1] = &shear_kernels_[layer][c];
-            input_list_[0] = &pressure;
-            input_list_[1] = shear;
-            convolution_.apply_sum(kernel_list_, input_list_, out);
-        }
+        outputs[c] = &stress[c];
+        kernels[c * input_count] = &pressure_kernels_[layer][c];
+        if (shear != nullptr) kernels[c * input_count + 1] = &shear_kernels_[layer][c];
     }
+    convolution_.apply_many(kernels.data(), inputs, input_count, outputs.data(), kStressComponents);
 }
 
 void SubsurfaceStress::compute(const Field& pressure, const Field* shear,

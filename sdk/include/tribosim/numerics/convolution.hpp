@@ -65,6 +65,12 @@ public:
     // out = sum_m K_m * in_m, with one inverse transform (e.g. pressure and shear together).
     void apply_sum(const std::vector<const KernelSpectrum*>& kernels, const std::vector<const Field*>& inputs,
                    Field& out) const;
+    // Several outputs of the same inputs, outputs[c] = sum_m K(c, m) * inputs[m], with
+    // kernels[c * input_count + m] = K(c, m): every input is transformed once (M forward and C
+    // inverse transforms instead of C (M + 1) with apply_sum). The input spectra are kept in
+    // buffers made on first use; later calls with no more inputs do not allocate.
+    void apply_many(const KernelSpectrum* const* kernels, const Field* const* inputs, std::size_t input_count,
+                    Field* const* outputs, std::size_t output_count) const;
 
     // Fused use without copies (for solvers that compute their input and consume the output in
     // their own passes over the grid): input() zeroes the padding and returns the nx-by-ny block

@@ -95,8 +95,6 @@ private:
     // [layer][component]
     std::vector<std::array<KernelSpectrum, kStressComponents>> pressure_kernels_;
     std::vector<std::array<KernelSpectrum, kStressComponents>> shear_kernels_;
-    std::vector<const KernelSpectrum*> kernel_list_;
-    std::vector<const Field*> input_list_;
 };
 
 }  // namespace tribosim::numerics

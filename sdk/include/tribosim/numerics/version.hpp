@@ -4,7 +4,7 @@
 // incompatibly. sdk/CMakeLists.txt reads the three numbers from this file.
 namespace tribosim::numerics {
 
-inline constexpr int kVersionMajor = 2;
+inline constexpr int kVersionMajor = 3;
 inline constexpr int kVersionMinor = 0;
 inline constexpr int kVersionPatch = 0;
 
