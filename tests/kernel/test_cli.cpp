@@ -429,6 +429,12 @@ TEST_CASE("bench map runs the mild-wear map and its transition line and reports 
     CHECK(grid_only["transition_evaluations"] == 0);
     CHECK(run_tribosim("bench map --size 99999999999999999999").exit_code == 2);
     CHECK(run_tribosim("bench map --size 8").exit_code == 2);
+    // every benchmark bounds its sizes before it allocates (3e9 would wrap an int)
+    for (const char* command :
+         {"bench contact --size 3000000000", "bench sam --size 3000000000", "bench surfaces --size 3000000000",
+          "bench thermal --size 3000000000", "bench running-in --size 3000000000", "bench sam --depth 0",
+          "bench stress --size 3000000000", "bench contact --threads 0"})
+        CHECK(run_tribosim(command).exit_code == 2);
 }
 
 TEST_CASE("bench stress: the shared-transform stress equals the per-component scheme") {

@@ -45,6 +45,14 @@ long long Options::integer(const std::string& name, long long fallback) const {
     return value;
 }
 
+long long Options::integer(const std::string& name, long long fallback, long long low, long long high) const {
+    const long long value = integer(name, fallback);
+    if (value < low || value > high)
+        throw InputError("--" + name,
+                         std::to_string(value) + " is outside " + std::to_string(low) + " ... " + std::to_string(high));
+    return value;
+}
+
 double Options::number(const std::string& name, double fallback) const {
     auto it = values_.find(name);
     if (it == values_.end()) return fallback;

@@ -12,6 +12,9 @@ class Options {
 public:
     explicit Options(const std::vector<std::string>& args);
     long long integer(const std::string& name, long long fallback) const;
+    // The same, refused (InputError naming the option) outside [low, high]: sizes that would
+    // overflow an int or allocate without bound are bad input, not a crash.
+    long long integer(const std::string& name, long long fallback, long long low, long long high) const;
     double number(const std::string& name, double fallback) const;
     std::string text(const std::string& name, const std::string& fallback) const;
     bool flag(const std::string& name) const;

@@ -245,10 +245,10 @@ std::string coarse_to_fine(PolonskyKeerSolver& solver, const Field& separation, 
 }
 
 int bench_contact(const tribosim::bench::Options& options) {
-    const int n = static_cast<int>(options.integer("size", 512));
-    const int threads = static_cast<int>(options.integer("threads", 1));
+    const int n = static_cast<int>(options.integer("size", 512, 8, 8192));
+    const int threads = static_cast<int>(options.integer("threads", 1, 1, 1024));
     const double tolerance = options.number("tolerance", 1e-8);
-    const auto seed = static_cast<std::uint64_t>(options.integer("seed", 1));
+    const auto seed = static_cast<std::uint64_t>(options.integer("seed", 1, 0, 1LL << 62));
     const std::string wisdom = options.text("wisdom", default_wisdom_path());
     const double nominal_pressure = 250e6, rq = 0.27e-6, correlation_length = 20e-6;
 

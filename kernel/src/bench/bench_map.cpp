@@ -85,14 +85,11 @@ void add_node_times(const fs::path& folder, std::map<std::string, double>& nodes
 int bench_map(const tribosim::bench::Options& options) {
     using namespace tribosim::kernel;
     const fs::path workflow = options.text("workflow", "workflows/examples/mild_wear_map.json");
-    const long long size = options.integer("size", 160);
-    const long long increments = options.integer("increments", 100);
-    const long long threads = options.integer("threads", 2);
+    const long long size = options.integer("size", 160, 16, 2048);
+    const long long increments = options.integer("increments", 100, 1, 100000);
+    const long long threads = options.integer("threads", 2, 1, 1024);
     const double domain = options.number("domain", 480e-6);
     const bool transition = !options.flag("no-transition");
-    if (size < 16 || size > 2048) throw tribosim::InputError("--size", "must be 16 ... 2048 cells per side");
-    if (increments < 1 || increments > 100000) throw tribosim::InputError("--increments", "must be 1 ... 100000");
-    if (threads < 1 || threads > 1024) throw tribosim::InputError("--threads", "must be 1 ... 1024");
     if (!(domain > 0.0 && domain < 1.0)) throw tribosim::InputError("--domain", "must be in (0, 1) m");
     if (!fs::is_regular_file(workflow)) {
         std::cerr << "error: " << workflow.string()

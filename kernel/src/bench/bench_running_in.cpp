@@ -38,11 +38,11 @@ double number_at(const json& object, const std::string& key) {
 int bench_running_in(const tribosim::bench::Options& options) {
     using namespace tribosim::kernel;
     const fs::path workflow = options.text("workflow", "workflows/studies/running_in_rough.json");
-    const long long size = options.integer("size", 64);
-    const long long depth = options.integer("depth", 32);
-    const long long cycles = options.integer("cycles", 25);
-    const long long steps = options.integer("steps", 10);
-    const int threads = static_cast<int>(options.integer("threads", 2));
+    const long long size = options.integer("size", 64, 8, 1024);
+    const long long depth = options.integer("depth", 32, 2, 512);
+    const long long cycles = options.integer("cycles", 25, 1, 10000);
+    const long long steps = options.integer("steps", 10, 1, 10000);
+    const int threads = static_cast<int>(options.integer("threads", 2, 1, 1024));
     if (!fs::is_regular_file(workflow)) {
         std::cerr << "error: " << workflow.string()
                   << ": no such workflow (run from the source tree or give --workflow PATH)\n";

@@ -19,13 +19,13 @@ namespace {
 int bench_sam(const tribosim::bench::Options& options) {
     using namespace tribosim;
     using namespace tribosim::numerics;
-    const int n = static_cast<int>(options.integer("size", 64));
-    const int layers = static_cast<int>(options.integer("depth", n / 2));
+    const int n = static_cast<int>(options.integer("size", 64, 8, 1024));
+    const int layers = static_cast<int>(options.integer("depth", n / 2, 1, 1024));
     const double factor = options.number("load-factor", 100.0);
-    const int steps = static_cast<int>(options.integer("steps", 5));
+    const int steps = static_cast<int>(options.integer("steps", 5, 1, 10000));
     const double mu = options.number("friction", 0.0);
     const bool nested = options.flag("nested");
-    const int threads = static_cast<int>(options.integer("threads", 2));
+    const int threads = static_cast<int>(options.integer("threads", 2, 1, 1024));
     // FFTW wisdom as the CLI keeps it: with it, the setup is the kernel sampling, not planning
     const std::string wisdom = options.text("wisdom", default_wisdom_path());
     const bool wisdom_loaded = import_wisdom(wisdom);

@@ -37,14 +37,11 @@ double median_seconds(int repeats, Work&& work) {
 }
 
 int bench_stress(const tribosim::bench::Options& options) {
-    const long long size = options.integer("size", 160);
-    const long long layers = options.integer("layers", 1);
-    const long long repeats = options.integer("repeats", 5);
+    const long long size = options.integer("size", 160, 8, 2048);
+    const long long layers = options.integer("layers", 1, 1, 200);
+    const long long repeats = options.integer("repeats", 5, 1, 1000);
     const bool with_shear = !options.flag("no-shear");
     const bool line = options.flag("line");
-    if (size < 8 || size > 2048) throw InputError("--size", "must be 8 ... 2048 cells per side");
-    if (layers < 1 || layers > 200) throw InputError("--layers", "must be 1 ... 200");
-    if (repeats < 1 || repeats > 1000) throw InputError("--repeats", "must be 1 ... 1000");
     const int n = static_cast<int>(size);
     const double dx = 1e-6, radius = 0.25 * n * dx;
     const Grid grid{n, n, dx, dx, line ? Boundary::line_contact : Boundary::non_periodic};

@@ -12,8 +12,8 @@ namespace {
 
 int bench_surfaces(const tribosim::bench::Options& options) {
     using namespace tribosim;
-    const int n = static_cast<int>(options.integer("size", 240));
-    const int repeats = static_cast<int>(options.integer("repeats", 5));
+    const int n = static_cast<int>(options.integer("size", 240, 8, 8192));
+    const int repeats = static_cast<int>(options.integer("repeats", 5, 1, 1000));
     const double spacing = 2e-6;
     const Grid grid{n, n, spacing, spacing, Boundary::periodic};
     numerics::RandomSurfaceSpec spec;

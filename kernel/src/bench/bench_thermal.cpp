@@ -137,9 +137,9 @@ std::string grid_accuracy_json(const KernelQuadrature& quadrature) {
 }
 
 int bench_thermal(const tribosim::bench::Options& options) {
-    const int n = static_cast<int>(options.integer("size", 128));
+    const int n = static_cast<int>(options.integer("size", 128, 8, 4096));
     const double tolerance = options.number("tolerance", 1e-8);
-    const int repeats = static_cast<int>(options.integer("repeats", 5));
+    const int repeats = static_cast<int>(options.integer("repeats", 5, 1, 1000));
     const double h = 1e-6, radius = 0.25 * n * h, peak = 1e9;
     const Grid grid{n, n, h, h, Boundary::non_periodic};
     const double speed = 2.0 * kSteelDiffusivity * 5.0 / radius;
