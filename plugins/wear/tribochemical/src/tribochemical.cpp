@@ -172,7 +172,11 @@ public:
         const double wear_rate = contact_cells > 0 && length > 0.0 ? height_sum / length * grid_.cell_area() : 0.0;
         const double volume = context.scalar_at_increment_start("wear_volume") + wear_rate * sliding;
         const double load = context.load(), distance = context.sliding_distance();
+        // integral of F ds: with a load ramp, k over the run is W / integral F ds, not W / (F s)
+        const double load_distance = context.scalar_at_increment_start("load_distance") + load * sliding;
         context.set_scalar("wear_volume", volume);
+        context.set_scalar("load_distance", load_distance);
+        context.set_scalar("load_weighted_specific_wear_rate", load_distance > 0.0 ? volume / load_distance : 0.0);
         context.set_scalar("wear_rate", wear_rate);  // dW/ds = sum K dA
         context.set_scalar("specific_wear_rate", load > 0.0 && distance > 0.0 ? volume / (load * distance) : 0.0);
         context.set_scalar("characteristic_length", contact_cells > 0 ? length : 0.0);

@@ -234,6 +234,21 @@ TEST_CASE("tribochemical: counted once inside a coupled group, accumulated over 
     CHECK(context.scalar("wear_volume") == Approx(2.0 * volume).epsilon(1e-14));
     // the same pressure every increment: W / (F s) does not change with s
     CHECK(context.scalar("specific_wear_rate") == Approx(volume / (context.load_value * 0.01)).epsilon(1e-12));
+    // at a constant load the load-weighted rate is the same
+    CHECK(context.scalar("load_weighted_specific_wear_rate") ==
+          Approx(context.scalar("specific_wear_rate")).epsilon(1e-12));
+    CHECK(context.scalar("load_distance") == Approx(context.load_value * 0.02).epsilon(1e-14));
+    // a third increment at twice the load (the same pressure field: the same wear per metre):
+    // W / integral F ds = 3 W1 / (F 0.01 + F 0.01 + 2 F 0.01), while W / (F s) uses the last load
+    context.begin_increment(2);
+    context.sliding_distance_value = 0.03;
+    const double load = context.load_value;
+    context.load_value = 2.0 * load;
+    law->run(context);
+    CHECK(context.scalar("wear_volume") == Approx(3.0 * volume).epsilon(1e-14));
+    CHECK(context.scalar("load_weighted_specific_wear_rate") ==
+          Approx(3.0 * volume / (4.0 * load * 0.01)).epsilon(1e-12));
+    CHECK(context.scalar("specific_wear_rate") == Approx(3.0 * volume / (2.0 * load * 0.03)).epsilon(1e-12));
 }
 
 TEST_CASE("tribochemical: a moving body takes the wear spread along its track (as wear.archard)",
