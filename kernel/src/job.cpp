@@ -1159,8 +1159,9 @@ fs::path wisdom_file() {
 }
 
 void save_wisdom(const fs::path& file) {
-    if (file.empty()) return;
     std::error_code error;
+    // a FIFO, device or folder at the wisdom path is left alone (never replaced by a file)
+    if (file.empty() || (fs::exists(fs::symlink_status(file, error)) && !fs::is_regular_file(file, error))) return;
     fs::create_directories(file.parent_path(), error);
     // written beside and renamed, so that concurrent runs never read a half-written file
     fs::path temporary = file;

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -189,6 +190,30 @@ TEST_CASE("a workflow that is a FIFO, a device or a directory is refused without
         {"nodes.top.params.file", "not a regular file"});
     check_refused(timed_run("validate " + shell_quote(surface) + " --set nodes.top.params.file=/dev/zero"),
                   {"nodes.top.params.file", "not a regular file"});
+}
+
+TEST_CASE("a FIFO or a device as the FFTW wisdom file is neither read nor replaced") {
+    const std::string dir = fresh_directory("hostile_wisdom");
+    const std::string fifo = dir + "/wisdom";
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);  // reading it would block until a writer comes
+    const char* previous = std::getenv("TRIBOSIM_FFTW_WISDOM");
+    const std::string saved = previous != nullptr ? previous : "";
+    const std::string workflow = kHostile + "/surface_workflow.json";
+    for (const std::string& path : {fifo, std::string("/dev/zero")}) {
+        CAPTURE(path);
+        setenv("TRIBOSIM_FFTW_WISDOM", path.c_str(), 1);
+        const std::string out = dir + "/run" + std::to_string(path.size());
+        const Timed run = timed_run("run " + shell_quote(workflow) + " --quiet --out " + shell_quote(out));
+        INFO(run.result.output);
+        CHECK(run.result.exit_code == 0);
+        CHECK(run.seconds < 60.0);
+        CHECK(std::filesystem::exists(out + "/summary.json"));
+    }
+    if (previous != nullptr)
+        setenv("TRIBOSIM_FFTW_WISDOM", saved.c_str(), 1);
+    else
+        unsetenv("TRIBOSIM_FFTW_WISDOM");
+    CHECK(std::filesystem::is_fifo(fifo));  // still the FIFO, not replaced by a file
 }
 
 TEST_CASE("a 138 kB x-y-z file of scattered points is refused before its grid is allocated") {

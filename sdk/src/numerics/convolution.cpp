@@ -437,12 +437,22 @@ std::string default_wisdom_path() {
     return (base / "tribosim" / "fftw-wisdom").string();
 }
 
+// Only a regular file is wisdom: a FIFO would block the read forever, /dev/zero never end.
+static bool is_regular_or_absent(const std::string& path, bool absent_ok) {
+    std::error_code error;
+    const auto status = std::filesystem::status(path, error);
+    if (status.type() == std::filesystem::file_type::not_found) return absent_ok;
+    return !error && status.type() == std::filesystem::file_type::regular;
+}
+
 bool import_wisdom(const std::string& path) {
+    if (!is_regular_or_absent(path, false)) return false;
     std::lock_guard<std::mutex> lock(planner_mutex());
     return fftw_import_wisdom_from_filename(path.c_str()) != 0;
 }
 
 bool export_wisdom(const std::string& path) {
+    if (!is_regular_or_absent(path, true)) return false;
     std::lock_guard<std::mutex> lock(planner_mutex());
     return fftw_export_wisdom_to_filename(path.c_str()) != 0;
 }
