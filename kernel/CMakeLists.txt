@@ -1,1 +1,3 @@
 add_subdirectory(src)
+# The Python package `tribosim` (TRIBOSIM_PYTHON; on when pybind11 and Python 3 are found).
+add_subdirectory(python)

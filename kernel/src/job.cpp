@@ -146,9 +146,15 @@ std::vector<std::string> sweep_scalars(const Workflow& workflow) {
     return names;
 }
 
+// The observer of the job being run (JobOptions::observer), told of each finished point.
+JobObserver* job_observer = nullptr;
+void notify_point(const std::string& name, RunStatus status, double seconds) {
+    if (job_observer) job_observer->point_finished(name, status, seconds);
+}
+
 // One complete run of a model into `folder` (which exists). Returns the result.
 RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::logger> logger, bool progress,
-                  const std::string& stop_when_nonzero = "") {
+                  const std::string& stop_when_nonzero = "", RunObserver* observer = nullptr) {
     Store store;
     RunOptions options;
     options.stop_when_nonzero = stop_when_nonzero;
@@ -159,6 +165,7 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     ProgressPrinter progress_printer(model.workflow.loop.increments);
     if (any_every) options.observers.push_back(&field_writer);
     if (progress) options.observers.push_back(&progress_printer);
+    if (observer) options.observers.push_back(observer);
     log_plugins(model, *logger);
     for (const auto& node : model.nodes)
         if (!node.needed) logger->info("skipping node '{}': {}", node.spec.id, node.prune_reason);
@@ -753,6 +760,7 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
         logger->info("sweep point {}/{} ({}): {} in {:.2f} s", ++done, count, name, to_string(points[index].status),
                      points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", name, points[index].message);
+        notify_point(name, points[index].status, points[index].seconds);
     });
     auto columns = requested_columns(workflow, points);
     std::ostringstream csv;
@@ -900,6 +908,7 @@ private:
                            (produced.empty() ? std::string() : " (it gives: " + produced + ")");
         }
         record(index, value, point, failed, verdict);
+        notify_point(name, point.status, point.seconds);
         return verdict;
     }
 
@@ -1118,6 +1127,7 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
         logger->info("variant {}: {} in {:.2f} s", names[index], to_string(points[index].status),
                      points[index].seconds);
         if (!points[index].message.empty()) logger->warn("{}: {}", names[index], points[index].message);
+        notify_point(names[index], points[index].status, points[index].seconds);
     });
     auto columns = requested_columns(workflow, points);
     std::ostringstream csv;
@@ -1178,11 +1188,19 @@ static void log_workflow(const JobOptions& options, const fs::path& out, const s
     for (const auto& item : options.overrides) logger->debug("--set {}={}", item.path, item.value.dump());
 }
 
+std::unique_ptr<Model> check_job(const JobOptions& options, PluginRegistry& registry) {
+    Workflow workflow = options.document.is_null()
+                            ? read_workflow(options.workflow, options.overrides)
+                            : build_workflow(options.workflow, options.document, options.overrides);
+    const std::vector<std::string> extra_scalars = sweep_scalars(workflow);
+    auto model = build_model(std::move(workflow), registry, extra_scalars);
+    check_sweep_files(model->workflow);
+    return model;
+}
+
 int validate_job(const JobOptions& options, PluginRegistry& registry) {
     try {
-        Workflow workflow = read_workflow(options.workflow, options.overrides);
-        auto model = build_model(workflow, registry, sweep_scalars(workflow));
-        check_sweep_files(workflow);
+        auto model = check_job(options, registry);
         std::cout << options.workflow.string() << ": valid\n";
         for (const auto& node : model->nodes)
             std::cout << "  " << (node.needed ? "run " : "skip") << "  " << node.spec.id << " (" << node.spec.plugin
@@ -1198,9 +1216,7 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
     std::unique_ptr<Model> model;
     try {
         // Everything is checked before anything is written.
-        Workflow workflow = read_workflow(options.workflow, options.overrides);
-        model = build_model(workflow, registry, sweep_scalars(workflow));
-        check_sweep_files(model->workflow);
+        model = check_job(options, registry);
     } catch (const InputError& error) {
         print_error(error);
         return kExitBadInput;
@@ -1238,6 +1254,10 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
             std::cerr << "error: the partial results could not be kept: " << error.what() << std::endl;
         }
     };
+    struct ObserverScope {
+        explicit ObserverScope(JobObserver* observer) { job_observer = observer; }
+        ~ObserverScope() { job_observer = nullptr; }
+    } observer_scope(options.observer);
     int code = kExitOk;
     std::string failure;
     try {
@@ -1256,7 +1276,7 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
         } else {
             // a single run gives its threads to the FFTs; sweeps run points in parallel instead
             if (options.threads > 1) numerics::set_transform_threads(options.threads);
-            RunResult result = execute(*model, folder->path(), logger, !options.quiet);
+            RunResult result = execute(*model, folder->path(), logger, !options.quiet, "", options.observer);
             code = exit_code_of(result.status);
             failure = result.message;
             if (code == kExitOk)

@@ -4,15 +4,28 @@
 #include <string>
 #include <vector>
 
+#include "model.hpp"
 #include "plugin_registry.hpp"
+#include "runner.hpp"
 #include "workflow.hpp"
 
 namespace tribosim::kernel {
 
 enum ExitCode { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitNotConverged = 3 };
 
+// Progress of a job started by a library call (the Python module): every increment of a single
+// run (RunObserver), and every finished point of a sweep, bisection or variant run.
+class JobObserver : public RunObserver {
+public:
+    virtual void point_finished(const std::string& /*name*/, RunStatus /*status*/, double /*seconds*/) {}
+};
+
 struct JobOptions {
     std::filesystem::path workflow;
+    // When not null: the workflow document itself (relative paths in it resolve against the
+    // folder of `workflow`, which need not exist as a file).
+    json document;
+    JobObserver* observer = nullptr;  // not owned
     std::vector<Override> overrides;
     std::filesystem::path out;  // empty: runs/<workflow stem>-<timestamp>
     bool force = false;
@@ -24,5 +37,7 @@ struct JobOptions {
 int run_job(const JobOptions& options, PluginRegistry& registry);
 // `tribosim validate`: every check, nothing run. Prints what would run.
 int validate_job(const JobOptions& options, PluginRegistry& registry);
+// The checks of validate_job: the model that would run; throws InputError naming the key.
+std::unique_ptr<Model> check_job(const JobOptions& options, PluginRegistry& registry);
 
 }  // namespace tribosim::kernel

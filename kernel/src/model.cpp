@@ -192,7 +192,7 @@ private:
             node.kind = plugin->info->kind;
             const ParameterSchema* schema = nullptr;
             try {
-                schema = &plugin->info->schema();
+                schema = &plugin->schema();
             } catch (...) {
                 throw std::runtime_error(path + ": plugin " + spec.plugin + " (" + plugin->file.string() +
                                          ") failed in schema(): " + exception_text(std::current_exception()));
@@ -246,7 +246,7 @@ private:
         instance->plugin = plugin;
         try {
             set_activity("node '%s' (%s) in its constructor", node.spec.id.c_str(), node.spec.plugin.c_str());
-            instance->object = plugin->info->create();
+            instance->object = plugin->create();
         } catch (...) {
             // a plugin that cannot even be constructed is a fault of the plugin, not of the input
             throw std::runtime_error(path + ": plugin " + node.spec.plugin + " (" + plugin->file.string() +
@@ -268,7 +268,7 @@ private:
             for (const auto& ref : node.references) {
                 const ParamSpec* spec = nullptr;
                 std::string param_name;
-                for (const auto& s : node.instance->plugin->info->schema().specs())
+                for (const auto& s : node.instance->plugin->schema().specs())
                     if (s.type == ParamType::node && node.spec.params.contains(s.name) &&
                         node.spec.params[s.name] == ref) {
                         spec = &s;

@@ -164,7 +164,7 @@ std::vector<Params> parameter_variants(const ParameterSchema& schema, const Para
 // <body1>/<body2>; nothing when the plugin refuses that configuration.
 std::optional<NodeIo> configured_io(const LoadedPlugin& plugin, const Params& params, const Scene& scene) {
     try {
-        std::unique_ptr<Plugin> object = plugin.info->create();
+        std::unique_ptr<Plugin> object = plugin.create();
         auto* process = dynamic_cast<ProcessNode*>(object.get());
         if (process == nullptr) return std::nullopt;
         object->configure(params, scene);
@@ -186,7 +186,7 @@ bool same_io(const NodeIo& a, const NodeIo& b) {
 
 bool is_service(const LoadedPlugin& plugin) {
     try {
-        std::unique_ptr<Plugin> object = plugin.info->create();
+        std::unique_ptr<Plugin> object = plugin.create();
         return dynamic_cast<ServicePlugin*>(object.get()) != nullptr;
     } catch (...) {
         return false;
@@ -248,7 +248,7 @@ PluginIo describe_io(const LoadedPlugin& plugin) {
         result.known = PluginIo::Known::service;
         return result;
     }
-    const ParameterSchema& schema = plugin.info->schema();
+    const ParameterSchema& schema = plugin.schema();
     const Scene first = probe_scene(16, 16, 1e-5, "upper", "lower", 0.0, 1.0);
     const Scene second = probe_scene(24, 20, 2e-5, "pin", "disk", 0.5, 2.0);
     auto first_defaults = default_params(schema, first), second_defaults = default_params(schema, second);
@@ -278,7 +278,7 @@ json io_json(const PluginIo& io) {
 json plugin_json(const LoadedPlugin& plugin) {
     return {{"name", plugin.info->name},         {"kind", plugin.info->kind},
             {"version", plugin.info->version},   {"summary", plugin.info->summary},
-            {"file", plugin.file.string()},      {"parameters", schema_json(plugin.info->schema())},
+            {"file", plugin.file.string()},      {"parameters", schema_json(plugin.schema())},
             {"io", io_json(describe_io(plugin))}};
 }
 
@@ -287,7 +287,7 @@ std::string plugin_text(const LoadedPlugin& plugin) {
     out << plugin.info->name << " " << plugin.info->version << " (" << plugin.info->kind << ")\n"
         << "  " << plugin.info->summary << "\n"
         << "  file: " << plugin.file.string() << "\n\nparameters:\n";
-    const auto& specs = plugin.info->schema().specs();
+    const auto& specs = plugin.schema().specs();
     if (specs.empty()) out << "  (none)\n";
     for (const auto& spec : specs) {
         out << "  " << spec.name << " (" << to_string(spec.type);

@@ -63,11 +63,55 @@ std::map<std::string, std::vector<fs::path>> PluginRegistry::scan() const {
 std::vector<std::string> PluginRegistry::names() const {
     std::vector<std::string> result;
     for (const auto& [name, files] : scan()) result.push_back(name);
+    std::lock_guard lock(mutex_);
+    for (const auto& [name, plugin] : in_process_) result.push_back(name);
+    std::sort(result.begin(), result.end());
     return result;
+}
+
+void PluginRegistry::add_in_process(InProcessPlugin plugin) {
+    const std::string name = plugin.name;
+    const std::size_t dot = name.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == name.size())
+        throw InputError("", "in-process plugin '" + name + "': the name must be <kind>.<name>");
+    const std::string kind = name.substr(0, dot);
+    const auto& kinds = plugin_kinds();
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+        std::string known;
+        for (const auto& k : kinds) known += (known.empty() ? "" : ", ") + k;
+        throw InputError("", "in-process plugin '" + name + "': unknown kind '" + kind + "'; the kinds are " + known);
+    }
+    if (!plugin.create) throw InputError("", "in-process plugin '" + name + "' has no factory");
+    if (auto found = scan(); found.count(name))
+        throw InputError("", "plugin '" + name + "' is provided by " + found[name].front().string() +
+                                 " already; give the in-process plugin another name");
+    auto loaded = std::make_shared<LoadedPlugin>();
+    loaded->file = plugin.origin;
+    auto owned = std::make_shared<InProcessPlugin>(std::move(plugin));
+    loaded->in_process = owned;
+    loaded->in_process_info = PluginInfo{kAbiVersion,
+                                         sizeof(PluginInfo),
+                                         nullptr,
+                                         owned->name.c_str(),
+                                         owned->version.c_str(),
+                                         owned->summary.c_str(),
+                                         nullptr,
+                                         nullptr};
+    // the kind as a string of the table of kinds, which outlives every plugin
+    loaded->in_process_info.kind = std::find(kinds.begin(), kinds.end(), kind)->c_str();
+    loaded->info = &loaded->in_process_info;
+    std::lock_guard lock(mutex_);
+    in_process_[name] = loaded;
+}
+
+bool PluginRegistry::remove_in_process(const std::string& name) {
+    std::lock_guard lock(mutex_);
+    return in_process_.erase(name) != 0;
 }
 
 std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
     std::lock_guard lock(mutex_);
+    if (auto it = in_process_.find(name); it != in_process_.end()) return it->second;
     if (auto it = loaded_.find(name); it != loaded_.end()) return it->second;
 
     auto found = scan();
@@ -75,6 +119,7 @@ std::shared_ptr<LoadedPlugin> PluginRegistry::load(const std::string& name) {
     if (it == found.end()) {
         std::vector<std::string> known;
         for (const auto& [known_name, files] : found) known.push_back(known_name);
+        for (const auto& [known_name, plugin] : in_process_) known.push_back(known_name);
         std::string searched;
         for (const auto& d : directories_) searched += (searched.empty() ? "" : ", ") + d.string();
         throw InputError("", "unknown plugin '" + name + "'" + suggestion(name, known) + "; searched " +
@@ -139,6 +184,10 @@ constexpr const char* kProbeFine = "\x01";  // what a probe that found nothing w
 }  // namespace
 
 std::string PluginRegistry::probe(const std::string& name) {
+    {
+        std::lock_guard lock(mutex_);
+        if (in_process_.count(name)) return "";  // no library to open; its schema exists already
+    }
     int channel[2];
     if (::pipe(channel) != 0) return "";  // no probe possible: load in-process as before
     std::fflush(nullptr);
@@ -156,13 +205,13 @@ std::string PluginRegistry::probe(const std::string& name) {
         try {
             auto plugin = load(name);
             try {
-                plugin->info->schema();
+                plugin->schema();
             } catch (...) {
                 throw std::runtime_error("plugin " + name + " (" + plugin->file.string() +
                                          ") failed in schema(): " + exception_text(std::current_exception()));
             }
             try {
-                plugin->info->create().reset();
+                plugin->create().reset();
             } catch (...) {
                 throw std::runtime_error("plugin " + name + " (" + plugin->file.string() +
                                          ") could not be created: " + exception_text(std::current_exception()));

@@ -6,8 +6,12 @@
 // Search path, in order: every directory in TRIBOSIM_PLUGIN_PATH (':'-separated), then
 // `<directory of the tribosim executable>/../lib/tribosim/plugins` (build tree and install tree
 // have the same layout). A library is opened only when a workflow uses it, or when listing.
+//
+// A program that embeds the kernel (the Python module) can also register in-process plugins:
+// a factory and a schema under a name, used by workflows exactly like a library's plugin.
 #include <boost/dll/shared_library.hpp>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,10 +24,28 @@
 
 namespace tribosim::kernel {
 
+// What the embedding program registers: the kind is the part of the name before the first '.'.
+struct InProcessPlugin {
+    std::string name;     // "<kind>.<name>"
+    std::string version;  // "1.0.0"
+    std::string summary;  // one line: what it models
+    std::string origin;   // where it is defined, shown where a library's file would be
+    ParameterSchema schema;
+    std::function<std::unique_ptr<Plugin>()> create;
+};
+
 struct LoadedPlugin {
     std::filesystem::path file;
     const PluginInfo* info = nullptr;
     boost::dll::shared_library library;  // kept open while any instance lives
+
+    // Use these rather than info->create / info->schema: an in-process plugin has no library.
+    std::unique_ptr<Plugin> create() const { return in_process ? in_process->create() : info->create(); }
+    const ParameterSchema& schema() const { return in_process ? in_process->schema : info->schema(); }
+
+    // Set for an in-process plugin; `info` then points to `in_process_info` (no entry functions).
+    std::shared_ptr<const InProcessPlugin> in_process;
+    PluginInfo in_process_info{};
 };
 
 class PluginRegistry {
@@ -50,13 +72,20 @@ public:
     // In a child process: load(name), schema(), one instance. The problem found, or "".
     std::string probe(const std::string& name);
 
+    // Registers (or replaces) an in-process plugin. Throws InputError for a malformed name, an
+    // unknown kind, or a name a plugin library in the search path already has.
+    void add_in_process(InProcessPlugin plugin);
+    // Forgets an in-process plugin (instances made from it stay valid); false if there was none.
+    bool remove_in_process(const std::string& name);
+
     static std::vector<std::filesystem::path> default_directories();
 
 private:
     std::map<std::string, std::vector<std::filesystem::path>> scan() const;
     std::vector<std::filesystem::path> directories_;
     std::map<std::string, std::shared_ptr<LoadedPlugin>> loaded_;
-    std::mutex mutex_;
+    std::map<std::string, std::shared_ptr<LoadedPlugin>> in_process_;
+    mutable std::mutex mutex_;
 };
 
 // An instance plus the library that must outlive it.
