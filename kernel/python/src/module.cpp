@@ -6,6 +6,8 @@
 
 #include <array>
 #include <csignal>
+#include <iostream>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -96,6 +98,30 @@ public:
 private:
     static constexpr std::array<int, 7> kSignals = {SIGINT, SIGTERM, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
     std::array<struct sigaction, 7> saved_{};
+};
+
+// What the kernel prints on std::cerr while a job runs ("error: ..." lines), kept for the Python
+// exception and passed on to the real stream afterwards.
+class ErrorStreamCaptured {
+public:
+    ErrorStreamCaptured() : original_(std::cerr.rdbuf(captured_.rdbuf())) {}
+    ~ErrorStreamCaptured() {
+        std::cerr.rdbuf(original_);
+        std::cerr << captured_.str() << std::flush;
+    }
+    // The message of the last "error: " line and those after it.
+    std::string last_error() const {
+        const std::string text = captured_.str();
+        const std::size_t at = text.rfind("error: ");
+        if (at == std::string::npos) return "";
+        std::string message = text.substr(at + 7);
+        while (!message.empty() && message.back() == '\n') message.pop_back();
+        return message;
+    }
+
+private:
+    std::ostringstream captured_;
+    std::streambuf* original_;
 };
 
 py::list model_nodes(const Model& model) {
@@ -200,8 +226,13 @@ PYBIND11_MODULE(_tribosim, module) {
             PythonProgress observer(progress);
             options.observer = &observer;
             SignalHandlersKept handlers;
-            py::gil_scoped_release release;
-            return run_job(options, registry());
+            ErrorStreamCaptured errors;
+            int code = 0;
+            {
+                py::gil_scoped_release release;
+                code = run_job(options, registry());
+            }
+            return py::make_tuple(code, errors.last_error());
         },
-        "`tribosim run`: the exit code (0 ok, 1 failed, 2 bad input, 3 not converged).");
+        "`tribosim run`: (exit code (0 ok, 1 failed, 2 bad input, 3 not converged), the last error message).");
 }

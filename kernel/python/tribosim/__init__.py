@@ -130,15 +130,15 @@ def run(workflow, out=None, set=None, threads=1, progress=None, force=False, qui
     out = _pathlib.Path(out) if out is not None else _default_out(workflow)
     if out.exists() and not force:
         raise InputError(f"{out}: the run folder exists; give force=True to replace it")
-    code = _tribosim._run(str(workflow.path), workflow.document, workflow.overrides, str(out), bool(force),
+    code, error = _tribosim._run(str(workflow.path), workflow.document, workflow.overrides, str(out), bool(force),
                           int(threads), bool(quiet), str(log_level), progress)
     if code == 1:
         kept = out.with_name(f"{out.name}.failed-{_os.getpid()}")
-        reason = (kept / "INCOMPLETE").read_text().strip() if (kept / "INCOMPLETE").is_file() else "see the log"
-        raise RunError(reason, kept if kept.exists() else None)
+        reason = (kept / "INCOMPLETE").read_text().strip() if (kept / "INCOMPLETE").is_file() else error
+        raise RunError(reason or "the run failed (see its log)", kept if kept.exists() else None)
     if code == 2:
         summary = out / "summary.json"
         if summary.is_file():
-            raise InputError(_json.loads(summary.read_text()).get("message", "bad input"))
-        raise InputError(f"{workflow.path}: the run was refused (see the message on stderr)")
+            error = _json.loads(summary.read_text()).get("message", error)
+        raise InputError(error or f"{workflow.path}: bad input")
     return Run(out)

@@ -22,7 +22,7 @@ class RunError(RuntimeError):
 
 def _read_csv(path):
     if _pandas is not None:
-        return _pandas.read_csv(path)
+        return _pandas.read_csv(path, float_precision="round_trip")  # the numbers exactly as written
     with open(path, newline="") as handle:
         rows = list(_csv.reader(handle))
     columns = {}

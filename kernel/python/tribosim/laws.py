@@ -7,7 +7,8 @@ of the plugin interface and references for laws of one's own (docs/python.md).
 """
 import numpy as np
 
-from ._plugins import body, number
+from ._plugins import body, number, string
+from ._tribosim import ParameterError
 
 # Molar gas constant, J/(mol K) (CODATA 2018, exact).
 GAS_CONSTANT = 8.314462618
@@ -118,30 +119,47 @@ class ArrheniusWear(_WearShares):
 
 
 class ThermalSwitchFriction:
-    """Friction that drops where the boundary layer desorbs (Paper D): mu = mu_low where the
-    surface temperature of `body` exceeds the critical temperature, mu_high elsewhere."""
+    """The friction of a boundary layer that fails above a critical temperature (Paper D), the
+    same law as friction.thermal_switch: mu = mu_high where the surface temperature exceeds the
+    critical temperature (layer failed), mu_low elsewhere; mu_low before any temperature exists."""
 
     schema = [
-        number("mu_high", "1", "friction coefficient below the critical temperature", 0.1, minimum=0.0),
-        number("mu_low", "1", "friction coefficient above the critical temperature", 0.05, minimum=0.0),
-        number("critical_temperature", "K", "temperature at which the boundary layer fails", minimum=0.0,
+        number("critical_temperature", "K", "temperature above which the boundary layer fails", minimum=0.0,
                exclusive_minimum=True),
-        body("body", "body whose surface temperature switches the friction"),
+        number("mu_low", "1", "friction coefficient where the boundary layer protects", 0.1, minimum=0.0),
+        number("mu_high", "1", "friction coefficient where the boundary layer failed", 0.4, minimum=0.0),
+        string("body", 'whose surface temperature decides: "both" (the maximum) or a body name', "both"),
     ]
 
     def configure(self, params, scene):
-        self.mu_high, self.mu_low = params["mu_high"], params["mu_low"]
         self.critical = params["critical_temperature"]
-        self.temperature = "temperature." + params["body"]
+        self.mu_low, self.mu_high = params["mu_low"], params["mu_high"]
+        if self.mu_high < self.mu_low:
+            raise ParameterError("mu_high", "must not be below mu_low (failure of the layer raises friction)")
+        names = [b.name for b in scene.bodies]
+        selection = params["body"]
+        if selection != "both" and selection not in names:
+            raise ParameterError("body", f"'{selection}' is neither \"both\" nor a body of the scene {names}")
+        self.temperatures = ["temperature." + n for n in (names if selection == "both" else [selection])]
 
     def io(self):
-        # lagged: the temperature of the previous increment, unless a coupled group iterates it
-        return {"optional_reads": [self.temperature], "writes": ["friction_coefficient"]}
+        return {"optional_reads": self.temperatures + ["contact_mask", "pressure"],
+                "writes": ["friction_coefficient"]}
 
     def run(self, ctx):
         mu = ctx.output("friction_coefficient")
-        if ctx.has_field(self.temperature):
-            mu[...] = np.where(ctx.field(self.temperature) > self.critical, self.mu_low, self.mu_high)
+        present = [ctx.field(name) for name in self.temperatures if ctx.has_field(name)]
+        temperature = np.maximum.reduce(present) if present else None
+        if temperature is not None:
+            mu[...] = np.where(temperature > self.critical, self.mu_high, self.mu_low)
         else:
-            mu[...] = self.mu_high
-        ctx.set_scalar("mean_friction", float(mu.mean()))
+            mu[...] = self.mu_low  # first pass of a coupled group: layer intact
+        mask = ctx.field("contact_mask") > 0.5 if ctx.has_field("contact_mask") else np.ones(mu.shape, bool)
+        pressure = ctx.field("pressure") if ctx.has_field("pressure") else None
+        if pressure is not None and pressure.sum() > 0.0:
+            mean = float((mu * pressure).sum() / pressure.sum())  # load-weighted mean
+        else:
+            mean = float(mu[mask].mean()) if mask.any() else self.mu_low
+        switched = float((temperature[mask] > self.critical).mean()) if temperature is not None and mask.any() else 0.0
+        ctx.set_scalar("mean_friction", mean)
+        ctx.set_scalar("switched_fraction", switched)
