@@ -25,8 +25,12 @@ endif()
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_paths()['data'])"
                 OUTPUT_VARIABLE python_data_prefix OUTPUT_STRIP_TRAILING_WHITESPACE)
 file(RELATIVE_PATH python_site_relative "${python_data_prefix}" "${Python3_SITEARCH}")
-if(python_site_relative MATCHES "^\\.\\.")
-  set(python_site_relative "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
+if(python_site_relative MATCHES "^\\.\\." OR IS_ABSOLUTE "${python_site_relative}")
+  # Debian: Python3_SITEARCH is /usr/lib/python3/dist-packages; the site folder of the
+  # interpreter's own data prefix is /usr/local/lib/python3.X/dist-packages
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                          "import os, sysconfig; p = sysconfig.get_paths(); print(os.path.relpath(p['platlib'], p['data']))"
+                  OUTPUT_VARIABLE python_site_relative OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 set(TRIBOSIM_PYTHON_INSTALL_DIR "${python_site_relative}" CACHE STRING
     "Where `cmake --install` puts the tribosim package (relative to the install prefix, or absolute)")
@@ -81,6 +85,6 @@ if(TRIBOSIM_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(python_package PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TRIBOSIM_CLI=$<TARGET_FILE:tribosim>;TRIBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TRIBOSIM_CLI=$<TARGET_FILE:tribosim>;TRIBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TRIBOSIM_BUILD_DIR=${CMAKE_BINARY_DIR};TRIBOSIM_PYTHON_INSTALL_DIR=${TRIBOSIM_PYTHON_INSTALL_DIR};MPLBACKEND=Agg"
     TIMEOUT 900 LABELS python)
 endif()

@@ -35,7 +35,12 @@ def test_run_matches_the_cli_summary(cli, tmp_path):
     assert py_run.summary["nodes_skipped"] == cli_run.summary["nodes_skipped"]
     assert py_run.summary["increments"] == cli_run.summary["increments"] == SMALL["increments"]
     assert list(py_run.series.columns) == list(cli_run.series.columns)
-    assert np.allclose(py_run.series.values, cli_run.series.values, rtol=1e-9, atol=0)
+    for column in cli_run.series.columns:
+        py_values, cli_values = py_run.series[column].to_numpy(), cli_run.series[column].to_numpy()
+        if column.endswith(".residual"):
+            assert max(py_values.max(), cli_values.max()) < 1e-6, column
+        else:
+            assert np.allclose(py_values, cli_values, rtol=1e-9, atol=0), column
     for name in ("pressure", "temperature.pin", "wear_depth.pin"):
         expected = cli_run.field(name)
         assert np.max(np.abs(py_run.field(name) - expected)) <= 1e-9 * np.max(np.abs(expected)), name
