@@ -2,7 +2,9 @@
 # Installs the Debian packages tribosim needs to build and test. Idempotent.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfftw3-dev nlohmann-json3-dev libboost-dev
-          libboost-filesystem-dev libspdlog-dev catch2 zlib1g-dev)
+          libboost-filesystem-dev libspdlog-dev catch2 zlib1g-dev
+          pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
+          python3-nbclient python3-nbformat python3-ipykernel)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

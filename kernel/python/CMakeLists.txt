@@ -87,4 +87,11 @@ if(TRIBOSIM_BUILD_TESTS)
   set_tests_properties(python_package PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TRIBOSIM_CLI=$<TARGET_FILE:tribosim>;TRIBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TRIBOSIM_BUILD_DIR=${CMAKE_BINARY_DIR};TRIBOSIM_PYTHON_INSTALL_DIR=${TRIBOSIM_PYTHON_INSTALL_DIR};MPLBACKEND=Agg"
     TIMEOUT 900 LABELS python)
+  # the example notebook, executed through nbclient: its cells assert the physics it shows
+  add_test(NAME python_notebook
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/run_notebook.py
+                   ${PROJECT_SOURCE_DIR}/docs/examples/compare_wear_laws.ipynb 120)
+  set_tests_properties(python_notebook PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TRIBOSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg"
+    TIMEOUT 300 LABELS python)
 endif()

@@ -7,8 +7,8 @@
 #include <array>
 #include <csignal>
 #include <iostream>
-#include <sstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -60,8 +60,10 @@ class PythonProgress final : public JobObserver {
 public:
     explicit PythonProgress(py::object callback) : callback_(std::move(callback)) {}
     void increment_finished(int increment, int total, const Store&) override {
-        call([&] { return py::dict(py::arg("event") = "increment", py::arg("increment") = increment + 1,
-                                   py::arg("total") = total); });
+        call([&] {
+            return py::dict(py::arg("event") = "increment", py::arg("increment") = increment + 1,
+                            py::arg("total") = total);
+        });
     }
     void point_finished(const std::string& name, RunStatus status, double seconds) override {
         call([&] {
@@ -181,7 +183,8 @@ PYBIND11_MODULE(_tribosim, module) {
         info["in_process"] = plugin->in_process != nullptr;
         return json_to_python(info);
     });
-    module.def("_plugin_markdown", [](const std::string& name) { return schema_markdown(registry().load(name)->schema()); });
+    module.def("_plugin_markdown",
+               [](const std::string& name) { return schema_markdown(registry().load(name)->schema()); });
     module.def("_register", [](const std::string& name, py::object cls, const std::string& version,
                                const std::string& summary, const py::list& schema) {
         registry().add_in_process(tribosim::python::python_plugin(name, std::move(cls), version, summary, schema));
@@ -227,11 +230,15 @@ PYBIND11_MODULE(_tribosim, module) {
             options.observer = &observer;
             SignalHandlersKept handlers;
             ErrorStreamCaptured errors;
+            // quiet: without the CLI's "results: <folder>" lines (the Run says where)
+            std::ostringstream discarded;
+            std::streambuf* output = quiet ? std::cout.rdbuf(discarded.rdbuf()) : nullptr;
             int code = 0;
             {
                 py::gil_scoped_release release;
                 code = run_job(options, registry());
             }
+            if (output) std::cout.rdbuf(output);
             return py::make_tuple(code, errors.last_error());
         },
         "`tribosim run`: (exit code (0 ok, 1 failed, 2 bad input, 3 not converged), the last error message).");

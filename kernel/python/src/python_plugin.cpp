@@ -88,7 +88,8 @@ std::vector<std::string> string_list(const py::dict& io, const char* key, const 
     if (!io.contains(key)) return {};
     py::object value = io[key];
     if (py::isinstance<py::str>(value))
-        throw std::runtime_error("python plugin " + plugin + ": io()['" + key + "'] must be a list of names, not a string");
+        throw std::runtime_error("python plugin " + plugin + ": io()['" + key +
+                                 "'] must be a list of names, not a string");
     return value.cast<std::vector<std::string>>();
 }
 
@@ -136,8 +137,8 @@ public:
             if (py::hasattr(instance_, "phase")) {
                 const std::string phase = py::str(instance_.attr("phase"));
                 if (phase != "setup" && phase != "increment")
-                    throw std::runtime_error("python plugin " + name_ + ": phase must be 'setup' or 'increment', not '" +
-                                             phase + "'");
+                    throw std::runtime_error("python plugin " + name_ +
+                                             ": phase must be 'setup' or 'increment', not '" + phase + "'");
                 phase_ = phase == "setup" ? Phase::setup : Phase::increment;
             }
             run_ = instance_.attr("run");
@@ -243,8 +244,9 @@ ParameterSchema parse_schema(const std::string& plugin, const py::list& items) {
         } else if (type == "boolean") {
             schema.boolean(*name, description, optional_value<bool>(item, "default"));
         } else if (type == "string") {
-            schema.string(*name, description, optional_value<std::string>(item, "default"),
-                          optional_value<std::vector<std::string>>(item, "choices").value_or(std::vector<std::string>{}));
+            schema.string(
+                *name, description, optional_value<std::string>(item, "default"),
+                optional_value<std::vector<std::string>>(item, "choices").value_or(std::vector<std::string>{}));
         } else if (type == "number_list") {
             schema.number_list(*name, unit, description, optional_value<std::vector<double>>(item, "default"),
                                range_of(item));
@@ -405,21 +407,25 @@ void bind_plugin_types(py::module_& module) {
                 return py::make_tuple(depths, values);
             },
             "(depths (m), values of shape (nz, nx, ny)) of a volume field, copied")
-        .def_property_readonly("load", [](const Context& c) { return c.read().load(); }, "N")
+        .def_property_readonly(
+            "load", [](const Context& c) { return c.read().load(); }, "N")
         .def_property_readonly(
             "sliding_increment", [](const Context& c) { return c.read().sliding_increment(); }, "m")
         .def_property_readonly(
             "sliding_distance", [](const Context& c) { return c.read().sliding_distance(); }, "m")
-        .def_property_readonly("time", [](const Context& c) { return c.read().time(); }, "s")
-        .def_property_readonly("time_step", [](const Context& c) { return c.read().time_step(); }, "s")
+        .def_property_readonly(
+            "time", [](const Context& c) { return c.read().time(); }, "s")
+        .def_property_readonly(
+            "time_step", [](const Context& c) { return c.read().time_step(); }, "s")
         .def_property_readonly("increment", [](const Context& c) { return c.read().increment(); })
         .def_property_readonly("coupling_iteration", [](const Context& c) { return c.read().coupling_iteration(); })
         .def("scalar_at_increment_start",
              [](const Context& c, const std::string& q) { return c.read().scalar_at_increment_start(q); })
         .def("set_scalar", [](const Context& c, const std::string& q, double v) { c.write().set_scalar(q, v); })
-        .def("report_convergence", [](const Context& c, int iterations, double residual, bool converged) {
-            c.write().report_convergence(iterations, residual, converged);
-        })
+        .def("report_convergence",
+             [](const Context& c, int iterations, double residual, bool converged) {
+                 c.write().report_convergence(iterations, residual, converged);
+             })
         .def("wanted", [](const Context& c, const std::string& q) { return c.read().wanted(q); })
         .def("warn", [](const Context& c, const std::string& m) { c.write().warn(m); })
         .def("debug", [](const Context& c, const std::string& m) { c.write().debug(m); });
