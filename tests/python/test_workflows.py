@@ -122,3 +122,29 @@ def test_plugins_and_their_schemas():
     assert {p["name"] for p in archard["parameters"]} - set(units) == {"coefficient_node"}
     with pytest.raises(tribosim.InputError, match="provided by"):
         tribosim.register_plugin("wear.archard", tribosim.laws.ArchardWear)
+
+
+def test_the_gil_is_released_while_the_kernel_runs(paper_c, tmp_path):
+    # a Python thread counts while the kernel runs in the main thread: it can only advance
+    # between two increments if the run does not hold the GIL
+    import threading
+    import time
+    count, stop, seen = [0], threading.Event(), []
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(0.0005)
+
+    thread = threading.Thread(target=counter)
+    paper_c["parameters"]["grid_points"] = 96
+    thread.start()
+    try:
+        tribosim.run(paper_c, out=tmp_path / "run", progress=lambda event: seen.append(count[0]))
+    finally:
+        stop.set()
+        thread.join()
+    assert len(seen) == SMALL["increments"]
+    # about 50 counts per increment (tens of ms) here; with the GIL held at most one per increment
+    # (the thread could only take it while the progress callback runs)
+    assert seen[-1] - seen[0] >= 5 * (SMALL["increments"] - 1)
