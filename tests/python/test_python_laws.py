@@ -179,3 +179,20 @@ def test_python_plugin_of_a_service_kind_is_refused():
         class NoUnit(Failing):
             schema = [{"name": "k", "type": "number", "description": "a coefficient", "unit": ""}]
         tribosim.register_plugin("wear.py_no_unit", NoUnit)
+
+
+def test_parameter_error_raised_in_configure_names_the_parameter(paper_d):
+    document = with_plugin(paper_d, "friction", "friction.py_thermal_switch",
+                           {"critical_temperature": 403.15, "mu_low": 0.4, "mu_high": 0.1})
+    with pytest.raises(tribosim.InputError, match=r"nodes\.friction\.params\.mu_high: must not be below mu_low"):
+        tribosim.validate(document)
+
+
+def test_other_exception_in_configure_names_the_node(paper_c):
+    class Broken(Failing):
+        def configure(self, params, scene):
+            raise KeyError("no_such_thing")
+    tribosim.register_plugin("wear.py_broken", Broken)
+    with pytest.raises(tribosim.InputError, match=r"nodes\.wear: wear\.py_broken failed in configure: python plugin "
+                                                  r"wear\.py_broken in configure\(\): KeyError: 'no_such_thing'"):
+        tribosim.validate(with_plugin(paper_c, "wear", "wear.py_broken", {"body": "pin"}))

@@ -120,6 +120,9 @@ def test_plugins_and_their_schemas():
     assert units["coefficient"] == "m^2/N" and units["split"] == "1" and units["track_length"] == "m"
     # the Python law has wear.archard's parameters, without the coefficient node
     assert {p["name"] for p in archard["parameters"]} - set(units) == {"coefficient_node"}
+    # the README table of the Python law, generated from its schema as for a C++ plugin
+    table = tribosim.plugin_markdown("wear.py_archard")
+    assert "| `coefficient` | number | m^2/N | `0` | >= 0 |" in table and "| `body` | body |" in table
     with pytest.raises(tribosim.InputError, match="provided by"):
         tribosim.register_plugin("wear.archard", tribosim.laws.ArchardWear)
 

@@ -284,18 +284,28 @@ std::string describe_python_error(py::error_already_set& error) {
     return text;
 }
 
+namespace {
+
+// (where, message) of a tribosim.InputError / ParameterError: the attributes the module sets on
+// a kernel error, else the arguments of one raised in Python: ParameterError("key", "why").
+std::pair<std::string, std::string> error_key_and_message(const py::object& value) {
+    if (py::hasattr(value, "where") && py::hasattr(value, "message"))
+        return {py::str(value.attr("where")), py::str(value.attr("message"))};
+    py::tuple args = value.attr("args");
+    if (args.size() == 2) return {py::str(args[0]), py::str(args[1])};
+    return {"", py::str(value)};
+}
+
+}  // namespace
+
 void rethrow_python_error(py::error_already_set& error, const std::string& what) {
-    // a kernel error raised through Python (a field the node did not declare): as it was
+    // an input error raised in Python, or a kernel error raised through Python: keeps its key
     if (parameter_error_type && error.matches(parameter_error_type)) {
-        py::object value = error.value();
-        const std::string key = py::str(value.attr("where"));
-        const std::string message = py::str(value.attr("message"));
+        auto [key, message] = error_key_and_message(error.value());
         throw ParameterError(key, message);
     }
     if (input_error_type && error.matches(input_error_type)) {
-        py::object value = error.value();
-        const std::string where = py::str(value.attr("where"));
-        const std::string message = py::str(value.attr("message"));
+        auto [where, message] = error_key_and_message(error.value());
         throw InputError(where, what + ": " + message);
     }
     throw std::runtime_error(what + ": " + describe_python_error(error));

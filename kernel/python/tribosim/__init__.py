@@ -9,13 +9,13 @@ import pathlib as _pathlib
 
 from . import _location
 from . import _tribosim
-from ._plugins import (boolean, body, file, integer, number, number_list, plugin_info, plugins, register_plugin,
-                       string, unregister_plugin)
+from ._plugins import (boolean, body, file, integer, number, number_list, plugin_info, plugin_markdown, plugins,
+                       register_plugin, string, unregister_plugin)
 from ._results import Run, RunError, read_run
 from ._tribosim import Body, ConvergenceError, Context, Grid, InputError, Material, ParameterError, Scene
 
 __all__ = ["Workflow", "load", "validate", "run", "read_run", "Run", "RunError", "InputError", "ParameterError",
-           "ConvergenceError", "register_plugin", "unregister_plugin", "plugins", "plugin_info", "number",
+           "ConvergenceError", "register_plugin", "unregister_plugin", "plugins", "plugin_info", "plugin_markdown", "number",
            "integer", "boolean", "string", "number_list", "body", "file", "Grid", "Material", "Body", "Scene",
            "Context"]
 

@@ -81,3 +81,8 @@ def plugin_info(name):
     """What `tribosim plugins --json` says of one plugin: name, kind, version, summary, file,
     parameters (the schema, units and defaults), io, and in_process (a Python plugin)."""
     return _tribosim._plugin_info(name)
+
+
+def plugin_markdown(name):
+    """The parameter table of a plugin as in its README (`tribosim plugins --markdown NAME`)."""
+    return _tribosim._plugin_markdown(name)
