@@ -8,6 +8,7 @@
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -236,6 +237,9 @@ PYBIND11_MODULE(_tribosim, module) {
             int code = 0;
             {
                 py::gil_scoped_release release;
+                // one job at a time in a process (the kernel's run folder, signal and observer state)
+                static std::mutex job_mutex;
+                std::lock_guard lock(job_mutex);
                 code = run_job(options, registry());
             }
             if (output) std::cout.rdbuf(output);
