@@ -191,6 +191,14 @@ bool write_field_png(const std::filesystem::path& file, const Field& field) {
 void write_transition_svg(const std::filesystem::path& file, const std::string& title,
                           const std::vector<DiagramPoint>& transition,
                           const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& references) {
+    write_transition_svg(file, title,
+                         std::vector<std::pair<std::string, std::vector<DiagramPoint>>>{{"computed", transition}},
+                         references);
+}
+
+void write_transition_svg(const std::filesystem::path& file, const std::string& title,
+                          const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& curves,
+                          const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& references) {
     const double width = 640, height = 480, left = 80, right = 160, top = 50, bottom = 60;
     double max_speed = 0, max_load = 0;
     auto extend = [&](const std::vector<DiagramPoint>& points) {
@@ -199,7 +207,7 @@ void write_transition_svg(const std::filesystem::path& file, const std::string& 
             max_load = std::max(max_load, p.load);
         }
     };
-    extend(transition);
+    for (const auto& [label, points] : curves) extend(points);
     for (const auto& [label, points] : references) extend(points);
     auto nice = [](double value) {
         if (!(value > 0)) return 1.0;
@@ -220,30 +228,45 @@ void write_transition_svg(const std::filesystem::path& file, const std::string& 
         << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
         << "<text x=\"" << width / 2 << "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" << xml_escape(title)
         << "</text>\n";
-    // severe region: right of the transition line
-    std::vector<DiagramPoint> sorted = transition;
-    std::sort(sorted.begin(), sorted.end(),
-              [](const DiagramPoint& a, const DiagramPoint& b) { return a.load < b.load; });
-    if (sorted.size() >= 2) {
-        svg << "<polygon fill=\"#f4cccc\" points=\"";
-        for (const auto& p : sorted) svg << sx(p.speed) << "," << sy(p.load) << " ";
-        svg << sx(max_speed) << "," << sy(sorted.back().load) << " " << sx(max_speed) << "," << sy(sorted.front().load)
-            << "\"/>\n";
-        svg << "<polyline fill=\"none\" stroke=\"#b00\" stroke-width=\"2\" points=\"";
-        for (const auto& p : sorted) svg << sx(p.speed) << "," << sy(p.load) << " ";
-        svg << "\"/>\n";
-        svg << "<text x=\"" << sx(max_speed) - 10 << "\" y=\"" << sy(sorted.back().load) + 20
-            << "\" text-anchor=\"end\" fill=\"#b00\">severe</text>\n";
-        svg << "<text x=\"" << left + 10 << "\" y=\"" << sy(sorted.front().load) - 10
-            << "\" fill=\"#060\">mild</text>\n";
-    }
-    for (const auto& p : sorted)
-        svg << "<circle cx=\"" << sx(p.speed) << "\" cy=\"" << sy(p.load) << "\" r=\"4\" fill=\"#b00\"/>\n";
-    static const char* colours[] = {"#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"};
+    // one curve: its severe region (right of the line) shaded and labelled; several: one colour each
+    const bool single = curves.size() == 1;
     double legend_y = top + 10;
-    svg << "<line x1=\"" << width - right + 15 << "\" y1=\"" << legend_y << "\" x2=\"" << width - right + 35
-        << "\" y2=\"" << legend_y << "\" stroke=\"#b00\" stroke-width=\"2\"/><text x=\"" << width - right + 40
-        << "\" y=\"" << legend_y + 4 << "\">computed</text>\n";
+    for (std::size_t k = 0; k < curves.size(); ++k) {
+        const char* colour = single ? "#b00" : line_colour(k);
+        std::vector<DiagramPoint> sorted = curves[k].second;
+        std::sort(sorted.begin(), sorted.end(),
+                  [](const DiagramPoint& a, const DiagramPoint& b) { return a.load < b.load; });
+        if (sorted.size() >= 2) {
+            if (single)
+                svg << "<polygon fill=\"#f4cccc\" points=\"" << [&] {
+                    std::ostringstream points;
+                    for (const auto& p : sorted) points << sx(p.speed) << "," << sy(p.load) << " ";
+                    points << sx(max_speed) << "," << sy(sorted.back().load) << " " << sx(max_speed) << ","
+                           << sy(sorted.front().load);
+                    return points.str();
+                }() << "\"/>\n";
+            svg << "<polyline class=\"transition\" fill=\"none\" stroke=\"" << colour
+                << "\" stroke-width=\"2\" points=\"";
+            for (const auto& p : sorted) svg << sx(p.speed) << "," << sy(p.load) << " ";
+            svg << "\"/>\n";
+            if (single) {
+                svg << "<text x=\"" << sx(max_speed) - 10 << "\" y=\"" << sy(sorted.back().load) + 20
+                    << "\" text-anchor=\"end\" fill=\"#b00\">severe</text>\n";
+                svg << "<text x=\"" << left + 10 << "\" y=\"" << sy(sorted.front().load) - 10
+                    << "\" fill=\"#060\">mild</text>\n";
+            }
+        }
+        for (const auto& p : sorted)
+            svg << "<circle cx=\"" << sx(p.speed) << "\" cy=\"" << sy(p.load) << "\" r=\"4\" fill=\"" << colour
+                << "\"/>\n";
+        svg << "<line x1=\"" << width - right + 15 << "\" y1=\"" << legend_y << "\" x2=\"" << width - right + 35
+            << "\" y2=\"" << legend_y << "\" stroke=\"" << colour
+            << "\" stroke-width=\"2\"/><text class=\"legend\" x=\"" << width - right + 40 << "\" y=\"" << legend_y + 4
+            << "\">" << xml_escape(curves[k].first) << "</text>\n";
+        legend_y += 20;
+    }
+    static const char* colours[] = {"#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"};
+    legend_y -= 20;
     for (std::size_t r = 0; r < references.size(); ++r) {
         const char* c = colours[r % 4];
         for (const auto& p : references[r].second)

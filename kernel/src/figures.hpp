@@ -24,6 +24,11 @@ struct DiagramPoint {
 void write_transition_svg(const std::filesystem::path& file, const std::string& title,
                           const std::vector<DiagramPoint>& transition,
                           const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& references);
+// One transition line per labelled curve (variants of a bisection), each in its own colour with
+// a legend entry; a single curve is drawn as above, its severe region shaded.
+void write_transition_svg(const std::filesystem::path& file, const std::string& title,
+                          const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& curves,
+                          const std::vector<std::pair<std::string, std::vector<DiagramPoint>>>& references);
 
 // One straight piece of an iso-line.
 struct ContourSegment {

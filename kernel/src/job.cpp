@@ -146,6 +146,24 @@ std::vector<std::string> sweep_scalars(const Workflow& workflow) {
     return names;
 }
 
+// The variants of a workflow, "base" (the workflow as written) first, each with its overrides.
+std::vector<std::pair<std::string, std::vector<Override>>> variant_sets(const Workflow& workflow) {
+    std::vector<std::pair<std::string, std::vector<Override>>> sets{{"base", {}}};
+    for (const auto& [name, object] : workflow.variants.items()) {
+        std::vector<Override> overrides;
+        for (const auto& [path, value] : object.items()) overrides.push_back({path, value});
+        sets.emplace_back(name, std::move(overrides));
+    }
+    return sets;
+}
+
+// The workflow of one variant: its overrides applied, `variants` removed (its sweep kept).
+Workflow variant_workflow(const Workflow& workflow, const std::vector<Override>& overrides) {
+    json raw = workflow.raw;
+    raw.erase("variants");
+    return build_workflow(workflow.file, std::move(raw), overrides);
+}
+
 // One complete run of a model into `folder` (which exists). Returns the result.
 RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::logger> logger, bool progress,
                   const std::string& stop_when_nonzero = "") {
@@ -1101,13 +1119,11 @@ void write_variant_histories(const Workflow& workflow, const fs::path& folder, c
 int run_variants(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
                  const std::shared_ptr<spdlog::logger>& logger) {
     // The workflow as written runs too, as variant "base", so every variant has its reference.
-    std::vector<std::string> names{"base"};
-    std::vector<std::vector<Override>> sets{{}};
-    for (const auto& [name, object] : workflow.variants.items()) {
+    std::vector<std::string> names;
+    std::vector<std::vector<Override>> sets;
+    for (auto& [name, overrides] : variant_sets(workflow)) {
         names.push_back(name);
-        std::vector<Override> overrides;
-        for (const auto& [path, value] : object.items()) overrides.push_back({path, value});
-        sets.push_back(overrides);
+        sets.push_back(std::move(overrides));
     }
     const int count = static_cast<int>(names.size());
     std::vector<PointResult> points(count);
@@ -1140,12 +1156,136 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     return worst;
 }
 
+// Lines of a CSV file (the header first); empty when the file is absent.
+std::vector<std::string> csv_lines(const fs::path& file) {
+    std::vector<std::string> lines;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) lines.push_back(line);
+    return lines;
+}
+
+// One CSV of every variant's `file`, with a first column `variant`. Every variant runs the same
+// sweep, so the files have the same columns; a variant whose columns differ (a plugin with
+// other scalars) gets its own header line before its rows.
+void combine_variant_csv(const fs::path& folder, const std::vector<std::string>& names, const std::string& file) {
+    std::ostringstream csv;
+    std::string header;
+    bool any = false;
+    for (const auto& name : names) {
+        const auto lines = csv_lines(folder / "variants" / name / file);
+        if (lines.empty()) continue;
+        any = true;
+        if (header.empty()) {
+            header = lines[0];
+            csv << "variant," << header << "\n";
+        } else if (lines[0] != header) {
+            // a variant with other columns (other scalars): its rows under a header of their own
+            csv << "variant," << lines[0] << "\n";
+        }
+        for (std::size_t i = 1; i < lines.size(); ++i) csv << name << "," << lines[i] << "\n";
+    }
+    if (any) write_text(folder / file, csv.str());
+}
+
+int run_bisection(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
+                  const std::shared_ptr<spdlog::logger>& logger);
+int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
+                   const std::shared_ptr<spdlog::logger>& logger);
+
+// Variants x a sweep (grid, map or bisection): each variant runs the whole sweep in
+// variants/<name>/; the results are combined with a `variant` column (sweep.csv, wear_map.csv,
+// transition.csv, evaluations.csv) and a bisection's diagram gets one line per variant.
+int run_variant_sweeps(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
+                       const std::shared_ptr<spdlog::logger>& logger) {
+    const auto sets = variant_sets(workflow);
+    const bool bisection = workflow.sweep.contains("bisect");
+    std::vector<std::string> names;
+    int worst = kExitOk;
+    auto rank = [](int c) { return c == kExitFailure ? 3 : c == kExitBadInput ? 2 : c == kExitNotConverged ? 1 : 0; };
+    for (const auto& [name, overrides] : sets) {
+        names.push_back(name);
+        const Workflow variant = variant_workflow(workflow, overrides);
+        const fs::path dir = folder / "variants" / name;
+        fs::create_directories(dir);
+        write_json(dir / "workflow.json", variant.raw);
+        logger->info("variant {}: the whole sweep in variants/{}/", name, name);
+        const int code = bisection ? run_bisection(variant, dir, threads, registry, logger)
+                                   : run_grid_sweep(variant, dir, threads, registry, logger);
+        logger->info("variant {}: sweep done, exit code {}", name, code);
+        if (rank(code) > rank(worst)) worst = code;
+    }
+    for (const char* file : {"sweep.csv", "wear_map.csv", "transition.csv", "evaluations.csv"})
+        combine_variant_csv(folder, names, file);
+    if (bisection) {
+        // one transition line per variant: over value against the bisected transition value
+        std::vector<std::pair<std::string, std::vector<DiagramPoint>>> curves;
+        for (const auto& name : names) {
+            std::vector<DiagramPoint> points;
+            const auto lines = csv_lines(folder / "variants" / name / "transition.csv");
+            for (std::size_t i = 1; i < lines.size(); ++i) {
+                std::vector<std::string> cells;
+                std::stringstream stream(lines[i]);
+                for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+                if (cells.size() < 2 || cells[0].empty() || cells[1].empty()) continue;
+                try {
+                    points.push_back({std::stod(cells[0]), std::stod(cells[1])});
+                } catch (const std::exception&) {
+                }
+            }
+            curves.emplace_back(name, std::move(points));
+        }
+        std::vector<std::pair<std::string, std::vector<DiagramPoint>>> references;
+        if (workflow.sweep.contains("reference_points") && workflow.sweep.contains("over") &&
+            !workflow.sweep["over"].empty()) {
+            const std::string over_key = split_path(workflow.sweep["over"].begin().key()).back();
+            const std::string value_key = split_path(workflow.sweep["bisect"]["path"].get<std::string>()).back();
+            json reference_sets = workflow.sweep["reference_points"];
+            if (reference_sets.is_object()) reference_sets = json::array({reference_sets});
+            for (const auto& set : reference_sets) {
+                if (!set.contains(over_key) || !set.contains(value_key)) continue;
+                std::vector<DiagramPoint> points;
+                for (std::size_t i = 0; i < set[over_key].size() && i < set[value_key].size(); ++i)
+                    points.push_back({set[over_key][i].get<double>(), set[value_key][i].get<double>()});
+                references.emplace_back(set.value("label", std::string("reference")), points);
+            }
+        }
+        fs::create_directories(folder / "figures");
+        write_transition_svg(folder / "figures" / "transition.svg",
+                             workflow.resolved.value("description", std::string("transition diagram")).substr(0, 80),
+                             curves, references);
+    }
+    return worst;
+}
+
 // Inputs of a sweep read from other files (a map's transition line): checked before anything runs.
 void check_sweep_files(const Workflow& workflow) {
     if (!workflow.sweep.is_object() || !workflow.sweep.contains("map")) return;
     const json& map = workflow.sweep["map"];
     if (map.contains("transition") && map["transition"].is_string())
         read_transition_line(workflow, map["x"].get<std::string>(), map["y"].get<std::string>());
+}
+
+// Every variant checked as the workflow is (its plugins, parameters, references, a sweep's
+// files), before anything runs: a problem is reported at `variants.<name>` with its key.
+void check_variant_models(const Workflow& workflow, PluginRegistry& registry) {
+    if (!workflow.variants.is_object()) return;
+    std::vector<Diagnostic> problems;
+    for (const auto& [name, overrides] : variant_sets(workflow)) {
+        if (name == "base") continue;
+        try {
+            const Workflow variant = variant_workflow(workflow, overrides);
+            build_model(variant, registry, sweep_scalars(variant));
+            check_sweep_files(variant);
+        } catch (const WorkflowError& error) {
+            for (const auto& problem : error.diagnostics())
+                problems.push_back({"variants." + name,
+                                    problem.where.empty() ? problem.message : problem.where + ": " + problem.message});
+        } catch (const InputError& error) {
+            problems.push_back({"variants." + name, error.what()});
+        }
+    }
+    if (!problems.empty()) throw WorkflowError(workflow.file.string(), problems);
 }
 
 void print_error(const std::exception& error) {
@@ -1183,6 +1323,7 @@ int validate_job(const JobOptions& options, PluginRegistry& registry) {
         Workflow workflow = read_workflow(options.workflow, options.overrides);
         auto model = build_model(workflow, registry, sweep_scalars(workflow));
         check_sweep_files(workflow);
+        check_variant_models(workflow, registry);
         std::cout << options.workflow.string() << ": valid\n";
         for (const auto& node : model->nodes)
             std::cout << "  " << (node.needed ? "run " : "skip") << "  " << node.spec.id << " (" << node.spec.plugin
@@ -1201,6 +1342,7 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
         Workflow workflow = read_workflow(options.workflow, options.overrides);
         model = build_model(workflow, registry, sweep_scalars(workflow));
         check_sweep_files(model->workflow);
+        check_variant_models(model->workflow, registry);
     } catch (const InputError& error) {
         print_error(error);
         return kExitBadInput;
@@ -1243,7 +1385,11 @@ int run_job(const JobOptions& options, PluginRegistry& registry) {
     try {
         const Workflow& workflow = model->workflow;
         log_workflow(options, out, *logger);
-        if (workflow.sweep.is_object()) {
+        if (workflow.sweep.is_object() && workflow.variants.is_object()) {
+            write_json(folder->path() / "workflow.json", workflow.raw);
+            code = run_variant_sweeps(workflow, folder->path(), options.threads, registry, logger);
+            failure = "a point of a variant failed (see the log)";
+        } else if (workflow.sweep.is_object()) {
             write_json(folder->path() / "workflow.json", workflow.raw);
             code = workflow.sweep.contains("bisect")
                        ? run_bisection(workflow, folder->path(), options.threads, registry, logger)
