@@ -15,7 +15,7 @@ target_compile_definitions(tribosim_cli_support PUBLIC
 target_link_libraries(tribosim_cli_support PUBLIC nlohmann_json::nlohmann_json)
 
 add_executable(kernel_tests kernel/test_json_util.cpp kernel/test_cli.cpp kernel/test_plugin_loader.cpp
-               kernel/test_runner.cpp kernel/test_shipped_workflows.cpp)
+               kernel/test_runner.cpp kernel/test_shipped_workflows.cpp kernel/test_variants_sweeps.cpp)
 target_link_libraries(kernel_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
 add_dependencies(kernel_tests tribosim tribosim_plugins test_plugins)
 add_test(NAME kernel COMMAND kernel_tests)

@@ -1,5 +1,7 @@
 #include "figures.hpp"
 
+#include "png.hpp"
+
 #include <zlib.h>
 #include <algorithm>
 #include <array>
@@ -154,38 +156,161 @@ std::string svg_header(double width, double height, const std::string& title) {
 
 }  // namespace
 
-bool write_field_png(const std::filesystem::path& file, const Field& field) {
-    if (field.size() == 0) return false;
-    const int rows = static_cast<int>(field.rows()), cols = static_cast<int>(field.cols());
-    const int scale = std::max(1, 256 / std::max(1, std::min(rows, cols)));
-    const int width = cols * scale, height = rows * scale;
-    double low = field.minCoeff(), high = field.maxCoeff();
-    if (!std::isfinite(low) || !std::isfinite(high)) return false;
-    double span = high > low ? high - low : 1.0;
-    std::string raw;
-    raw.reserve(static_cast<std::size_t>(height) * (1 + 3 * width));
-    for (int y = 0; y < height; ++y) {
-        raw += '\0';  // filter: none
-        for (int x = 0; x < width; ++x) {
-            auto rgb = colour_of((field(y / scale, x / scale) - low) / span);
-            raw.append(reinterpret_cast<const char*>(rgb.data()), 3);
+std::pair<double, double> finite_range(const Field& field) {
+    double low = INFINITY, high = -INFINITY;
+    for (Eigen::Index i = 0; i < field.size(); ++i) {
+        const double v = field.data()[i];
+        if (std::isfinite(v)) {
+            low = std::min(low, v);
+            high = std::max(high, v);
         }
     }
-    uLongf size = compressBound(static_cast<uLong>(raw.size()));
-    std::string compressed(size, '\0');
-    compress2(reinterpret_cast<Bytef*>(compressed.data()), &size, reinterpret_cast<const Bytef*>(raw.data()),
-              static_cast<uLong>(raw.size()), 6);
-    compressed.resize(size);
-    std::ofstream out(file, std::ios::binary);
-    out.write("\x89PNG\r\n\x1a\n", 8);
-    std::string header;
-    put_u32(header, width);
-    put_u32(header, height);
-    header += std::string("\x08\x02\x00\x00\x00", 5);  // 8 bit RGB
-    chunk(out, "IHDR", header);
-    chunk(out, "IDAT", compressed);
-    chunk(out, "IEND", "");
-    return static_cast<bool>(out);
+    return {low, high};
+}
+
+namespace {
+
+// Blue - white - red for differences, symmetric about zero (t = 0.5 is white).
+std::array<unsigned char, 3> diverging_colour(double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    const double blue[3] = {33, 102, 172}, red[3] = {178, 24, 43};
+    const double* end = t < 0.5 ? blue : red;
+    const double f = t < 0.5 ? (0.5 - t) * 2 : (t - 0.5) * 2;
+    std::array<unsigned char, 3> rgb{};
+    for (int c = 0; c < 3; ++c) rgb[c] = static_cast<unsigned char>(std::lround(255 + f * (end[c] - 255)));
+    return rgb;
+}
+
+std::array<unsigned char, 3> scale_colour(double value, double low, double high, bool diverging) {
+    if (!std::isfinite(value)) return {128, 128, 128};  // no value: grey
+    const double t = high > low ? (value - low) / (high - low) : 0.5;
+    return diverging ? diverging_colour(t) : colour_of(t);
+}
+
+// Ticks at round multiples inside [low, high].
+std::vector<double> round_ticks(double low, double high) {
+    std::vector<double> ticks;
+    if (!(high > low)) return {low};
+    const double step = nice_ceiling((high - low) / 5);
+    for (double v = std::ceil(low / step - 1e-9) * step; v <= high + 1e-9 * step; v += step)
+        ticks.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
+    return ticks;
+}
+
+}  // namespace
+
+RgbImage field_image(const Field& field, double low, double high, bool diverging) {
+    RgbImage image;
+    const int nx = static_cast<int>(field.rows()), ny = static_cast<int>(field.cols());
+    if (nx == 0 || ny == 0) return image;
+    const int scale = std::max(1, 256 / std::max(1, std::min(nx, ny)));
+    image.width = nx * scale;
+    image.height = ny * scale;
+    image.rgb.resize(3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+    for (int r = 0; r < image.height; ++r) {
+        const int j = ny - 1 - r / scale;  // y upwards
+        for (int c = 0; c < image.width; ++c) {
+            const auto rgb = scale_colour(field(c / scale, j), low, high, diverging);
+            std::copy(rgb.begin(), rgb.end(), image.rgb.begin() + 3 * (static_cast<std::size_t>(r) * image.width + c));
+        }
+    }
+    return image;
+}
+
+bool write_field_png(const std::filesystem::path& file, const Field& field, double low, double high) {
+    if (field.size() == 0) return false;
+    return write_png(file, field_image(field, low, high, false));
+}
+
+bool write_field_png(const std::filesystem::path& file, const Field& field) {
+    const auto [low, high] = finite_range(field);
+    if (!(low <= high)) return false;
+    return write_field_png(file, field, low, high);
+}
+
+void write_field_svg(const std::filesystem::path& file, const std::string& title, double dx, double dy,
+                     const std::vector<FieldFigureRow>& rows) {
+    // panel size: the longer side 260 px, the shape of the domain kept
+    std::size_t columns = 1;
+    for (const auto& row : rows) columns = std::max(columns, row.panels.size());
+    double length_x = 1, length_y = 1;
+    for (const auto& row : rows)
+        for (const auto& panel : row.panels)
+            if (panel.field.size() > 0) {
+                length_x = panel.field.rows() * dx;
+                length_y = panel.field.cols() * dy;
+            }
+    const double side = 260, panel_w = length_x >= length_y ? side : side * length_x / length_y,
+                 panel_h = length_x >= length_y ? side * length_y / length_x : side;
+    const double left = 80, gap = 70, bar = 110, top = 60, row_gap = 95;
+    const double width = left + columns * (panel_w + gap) + bar, height = top + rows.size() * (panel_h + row_gap);
+    std::ostringstream svg;
+    svg << svg_header(width, height, title);
+    const double um = 1e6;  // axes in micrometres
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        const FieldFigureRow& row = rows[r];
+        const double y0 = top + r * (panel_h + row_gap);
+        for (std::size_t k = 0; k < row.panels.size(); ++k) {
+            const FieldPanel& panel = row.panels[k];
+            const double x0 = left + k * (panel_w + gap);
+            svg << "<text x=\"" << x0 + panel_w / 2 << "\" y=\"" << y0 - 8 << "\" text-anchor=\"middle\">"
+                << xml_escape(panel.label) << "</text>\n";
+            if (panel.field.size() > 0) {
+                const std::string png = encode_png(field_image(panel.field, row.low, row.high, row.diverging));
+                svg << "<image class=\"field\" x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << panel_w
+                    << "\" height=\"" << panel_h
+                    << "\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" "
+                       "href=\"data:image/png;base64,"
+                    << base64(png) << "\"/>\n";
+            }
+            Axis x, y;
+            x.low = -0.5 * length_x * um;
+            x.high = 0.5 * length_x * um;
+            x.pixel_low = x0;
+            x.pixel_high = x0 + panel_w;
+            y.low = -0.5 * length_y * um;
+            y.high = 0.5 * length_y * um;
+            y.pixel_low = y0 + panel_h;
+            y.pixel_high = y0;
+            svg << "<rect x=\"" << x0 << "\" y=\"" << y0 << "\" width=\"" << panel_w << "\" height=\"" << panel_h
+                << "\" fill=\"none\" stroke=\"black\"/>\n";
+            for (double v : round_ticks(x.low, x.high))
+                svg << "<line x1=\"" << x.pixel(v) << "\" y1=\"" << y0 + panel_h << "\" x2=\"" << x.pixel(v)
+                    << "\" y2=\"" << y0 + panel_h + 4 << "\" stroke=\"black\"/><text x=\"" << x.pixel(v) << "\" y=\""
+                    << y0 + panel_h + 17 << "\" text-anchor=\"middle\" font-size=\"11\">" << format(v) << "</text>\n";
+            for (double v : round_ticks(y.low, y.high))
+                svg << "<line x1=\"" << x0 - 4 << "\" y1=\"" << y.pixel(v) << "\" x2=\"" << x0 << "\" y2=\""
+                    << y.pixel(v) << "\" stroke=\"black\"/><text x=\"" << x0 - 6 << "\" y=\"" << y.pixel(v) + 4
+                    << "\" text-anchor=\"end\" font-size=\"11\">" << format(v) << "</text>\n";
+            svg << "<text x=\"" << x0 + panel_w / 2 << "\" y=\"" << y0 + panel_h + 34
+                << "\" text-anchor=\"middle\">x (&#956;m)</text>\n"
+                << "<text transform=\"translate(" << x0 - 42 << "," << y0 + panel_h / 2
+                << ") rotate(-90)\" text-anchor=\"middle\">y (&#956;m)</text>\n";
+        }
+        // the row's colour bar: its scale is shared by every panel of the row
+        const double bx = left + row.panels.size() * (panel_w + gap) - gap + 20, steps = 64;
+        for (int s = 0; s < steps; ++s) {
+            const double t = (s + 0.5) / steps;
+            const auto rgb = row.diverging ? diverging_colour(t) : colour_of(t);
+            char colour[8];
+            std::snprintf(colour, sizeof colour, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
+            svg << "<rect x=\"" << bx << "\" y=\"" << y0 + panel_h * (1 - (s + 1.0) / steps)
+                << "\" width=\"14\" height=\"" << panel_h / steps + 0.5 << "\" fill=\"" << colour << "\"/>\n";
+        }
+        svg << "<rect class=\"colour-bar\" x=\"" << bx << "\" y=\"" << y0 << "\" width=\"14\" height=\"" << panel_h
+            << "\" fill=\"none\" stroke=\"black\"/>\n";
+        if (row.high > row.low)
+            for (double v : round_ticks(row.low, row.high)) {
+                const double py = y0 + panel_h * (1 - (v - row.low) / (row.high - row.low));
+                svg << "<line x1=\"" << bx + 14 << "\" y1=\"" << py << "\" x2=\"" << bx + 18 << "\" y2=\"" << py
+                    << "\" stroke=\"black\"/><text x=\"" << bx + 20 << "\" y=\"" << py + 4 << "\" font-size=\"11\">"
+                    << format(v) << "</text>\n";
+            }
+        svg << "<text class=\"colour-label\" transform=\"translate(" << bx + 85 << "," << y0 + panel_h / 2
+            << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(row.value_label) << "</text>\n";
+    }
+    svg << "</svg>\n";
+    std::ofstream(file) << svg.str();
 }
 
 void write_transition_svg(const std::filesystem::path& file, const std::string& title,

@@ -6,13 +6,39 @@
 #include <vector>
 
 #include "json_util.hpp"
+#include "png.hpp"
 #include "tribosim/grid.hpp"
 
 namespace tribosim::kernel {
 
-// Colour map (viridis-like) of a field, x down the rows as stored; one pixel per cell,
-// enlarged by an integer factor to at least 256 pixels. Returns false for an empty field.
+// The smallest and largest finite value of a field ((inf, -inf) when it has none).
+std::pair<double, double> finite_range(const Field& field);
+
+// Colour map of a field: x (the sliding direction) to the right, y upwards; one pixel per cell,
+// enlarged by an integer factor to at least 256 pixels on the shorter side. Colours: viridis
+// from `low` to `high` (clamped outside), or with `diverging` blue - white - red (differences,
+// white at the middle of the range); a cell without a finite value is grey.
+RgbImage field_image(const Field& field, double low, double high, bool diverging = false);
+// field_image as a PNG file, on the given scale (shared across variants and increments) or on
+// the field's own range. False for an empty field (or one without a finite value).
+bool write_field_png(const std::filesystem::path& file, const Field& field, double low, double high);
 bool write_field_png(const std::filesystem::path& file, const Field& field);
+
+// Field panels side by side: every panel of a row shares the row's colour scale and colour bar
+// (labelled with the quantity and its unit); axes x and y in micrometres, centred on the grid as
+// Grid::x and Grid::y are. dx, dy: the cell size (m).
+struct FieldPanel {
+    std::string label;
+    Field field;
+};
+struct FieldFigureRow {
+    std::vector<FieldPanel> panels;
+    double low = 0.0, high = 1.0;
+    std::string value_label;  // "pressure (Pa)"
+    bool diverging = false;   // differences: blue - white - red, symmetric range
+};
+void write_field_svg(const std::filesystem::path& file, const std::string& title, double dx, double dy,
+                     const std::vector<FieldFigureRow>& rows);
 
 struct DiagramPoint {
     double load = 0.0;   // N

@@ -24,6 +24,7 @@
 #include <spdlog/spdlog.h>
 
 #include "activity.hpp"
+#include "compare.hpp"
 #include "figures.hpp"
 #include "model.hpp"
 #include "output.hpp"
@@ -181,15 +182,22 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     for (const auto& node : model.nodes)
         if (!node.needed) logger->info("skipping node '{}': {}", node.spec.id, node.prune_reason);
     RunResult result = run_model(model, store, options);
+    for (auto& warning : validity_warnings(model, store)) {
+        logger->warn("validity: {}", warning);
+        result.warnings.push_back("validity: " + warning);
+    }
+    // the history first: a run that fails below (a summary that cannot be written) keeps it
     write_json(folder / "workflow.json", model.workflow.resolved);
-    write_json(folder / "summary.json", summary_json(model, result));
     if (model.workflow.loop.type == LoopProgram::Type::increments) {
         const SeriesTable series = series_table(result, model.workflow.loop.load);
         write_series_csv(folder / "series.csv", series);
         const SeriesTable cycles = cycle_table(series, model.workflow.loop.load);
         if (!cycles.rows.empty()) write_series_csv(folder / "cycles.csv", cycles);
     }
+    write_json(folder / "summary.json", summary_json(model, result));
     write_fields(folder / "fields", model, store, "", false);
+    // figures of every field written, the increments' on the scale of the whole run
+    draw_field_figures({folder});
     return result;
 }
 
@@ -1153,6 +1161,17 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
     write_text(folder / "variants.csv", csv.str());
     if (!workflow.outputs.series.empty() && workflow.loop.type == LoopProgram::Type::increments)
         write_variant_histories(workflow, folder, names, points, *logger);
+    // the variants compared with the first (base): comparison.csv, the fields side by side, and
+    // every variant's field figures redrawn on one colour scale per quantity
+    std::vector<fs::path> compared;
+    std::vector<std::string> labels;
+    for (const auto& name : names)
+        if (fs::exists(folder / "variants" / name / "summary.json")) {
+            compared.push_back(folder / "variants" / name);
+            labels.push_back(name);
+        }
+    if (!compared.empty()) draw_field_figures(compared);
+    if (compared.size() >= 2 && labels.front() == "base") write_comparison(compared, labels, folder, {}, "", *logger);
     return worst;
 }
 
@@ -1316,6 +1335,10 @@ static void log_workflow(const JobOptions& options, const fs::path& out, const s
     auto logger = child_logger("workflow", parent);
     logger->info("workflow {} -> {}", options.workflow.string(), out.string());
     for (const auto& item : options.overrides) logger->debug("--set {}={}", item.path, item.value.dump());
+}
+
+RunResult run_model_into(Model& model, const fs::path& folder, const std::shared_ptr<spdlog::logger>& logger) {
+    return execute(model, folder, logger, false);
 }
 
 int validate_job(const JobOptions& options, PluginRegistry& registry) {

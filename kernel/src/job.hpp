@@ -4,7 +4,11 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/logger.h>
+
+#include "model.hpp"
 #include "plugin_registry.hpp"
+#include "runner.hpp"
 #include "workflow.hpp"
 
 namespace tribosim::kernel {
@@ -22,6 +26,10 @@ struct JobOptions {
 };
 
 int run_job(const JobOptions& options, PluginRegistry& registry);
+// One run of a built model (no sweep, no variants) into `folder` (which exists), written as a
+// single run writes its folder; the noise-floor rerun of `tribosim compare`.
+RunResult run_model_into(Model& model, const std::filesystem::path& folder,
+                         const std::shared_ptr<spdlog::logger>& logger);
 // `tribosim validate`: every check, nothing run. Prints what would run.
 int validate_job(const JobOptions& options, PluginRegistry& registry);
 

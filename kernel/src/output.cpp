@@ -322,11 +322,7 @@ void write_fields(const fs::path& folder, const Model& model, const Store& store
         }
         std::string base = safe_name(request.name) + suffix;
         if (auto it = store.fields.find(request.name); it != store.fields.end()) {
-            write_npy(folder / (base + ".npy"), it->second);
-            if (!request.every_increment) {
-                fs::create_directories(folder.parent_path() / "figures");
-                write_field_png(folder.parent_path() / "figures" / (base + ".png"), it->second);
-            }
+            write_npy(folder / (base + ".npy"), it->second);  // its figures: draw_field_figures
         } else if (auto vit = store.volumes.find(request.name); vit != store.volumes.end()) {
             write_npy(folder / (base + ".npy"), vit->second);
             write_npy(folder / (safe_name(request.name) + ".depths.npy"), vit->second.depths);
@@ -382,7 +378,8 @@ void check_requested_scalars(const Model& model, const RunResult& result) {
 }  // namespace
 
 json summary_json(const Model& model, const RunResult& result) {
-    check_scalars_finite(result);
+    // a failed run (a node that wrote a NaN) is reported as failed, with what it had
+    if (result.status != RunStatus::failed) check_scalars_finite(result);
     check_requested_scalars(model, result);
     json summary = json::object();
     summary["status"] = std::string(to_string(result.status));
@@ -437,6 +434,111 @@ json summary_json(const Model& model, const RunResult& result) {
     summary["warnings"] = result.warnings;
     summary["versions"] = versions_json(model);
     return summary;
+}
+
+namespace {
+
+std::string percent(double fraction) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.0f %%", 100.0 * fraction);
+    return text;
+}
+
+std::string metres(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g m", value);
+    return text;
+}
+
+// The hardness that bounds the pressure: the `hardness` parameter of the node writing the
+// pressure when it caps it (a `hardness_cap` switch) and gives one, else the smaller hardness of
+// the two materials; 0 when none is known.
+double pressure_cap(const Model& model) {
+    double hardness = 0.0;
+    for (const auto& body : model.workflow.scene.bodies)
+        if (body.material.hardness > 0.0)
+            hardness = hardness > 0.0 ? std::min(hardness, body.material.hardness) : body.material.hardness;
+    if (auto it = model.producer.find("pressure"); it != model.producer.end()) {
+        const ModelNode& node = model.node(it->second);
+        try {
+            if (node.params.has("hardness_cap") && node.params.boolean("hardness_cap") && node.params.has("hardness") &&
+                node.params.number("hardness") > 0.0)
+                hardness = node.params.number("hardness");
+        } catch (const std::exception&) {
+            // a parameter of another type under these names: the materials' hardness stands
+        }
+    }
+    return hardness;
+}
+
+}  // namespace
+
+std::vector<std::string> validity_warnings(const Model& model, const Store& store) {
+    std::vector<std::string> warnings;
+    auto found = store.fields.find("pressure");
+    if (found == store.fields.end() || found->second.size() == 0) return warnings;
+    const Field& p = found->second;
+    const Grid& grid = model.workflow.scene.grid;
+    const Eigen::Index nx = p.rows(), ny = p.cols();
+    if (nx != grid.nx || ny != grid.ny) return warnings;
+    const Eigen::Index contact_cells = (p > 0.0).count();
+    if (contact_cells == 0) return warnings;
+
+    // 1. A non-periodic grid assumes the surfaces beyond it are out of contact: pressure in an
+    // outermost cell means the contact is cut off by the edge (its load and shape are wrong).
+    Eigen::Index edge_cells = 0;
+    if (!grid.periodic_x()) edge_cells += (p.row(0) > 0.0).count() + (nx > 1 ? (p.row(nx - 1) > 0.0).count() : 0);
+    if (!grid.periodic_y())
+        for (Eigen::Index i = grid.periodic_x() ? 0 : 1; i < (grid.periodic_x() ? nx : nx - 1); ++i)
+            edge_cells += (p(i, 0) > 0.0) + (ny > 1 && p(i, ny - 1) > 0.0);
+    if (edge_cells > 0)
+        warnings.push_back("the contact reaches the edge of the grid: pressure > 0 in " + std::to_string(edge_cells) +
+                           " outermost cell" + (edge_cells == 1 ? "" : "s") + " of a " + to_string(grid.boundary) +
+                           " grid, which takes the surfaces beyond it to be out of contact; enlarge scene.grid.size");
+
+    // 2. Pressure at (or above) the hardness over most of the contact: the contact is mostly
+    // fully plastic, where the elastic-perfectly-plastic surface model (and an uncapped elastic
+    // one all the more) no longer describes the subsurface.
+    if (const double hardness = pressure_cap(model); hardness > 0.0) {
+        const Eigen::Index capped = (p >= (1.0 - 1e-3) * hardness).count();
+        const double fraction = static_cast<double>(capped) / static_cast<double>(contact_cells);
+        if (fraction > 0.5)
+            warnings.push_back("the pressure is at the hardness (" + format_double(hardness) +
+                               " Pa, within 0.1 %) or " + "above over " + percent(fraction) +
+                               " of the contact (more than 50 %): the contact is " +
+                               "mostly fully plastic, beyond the validity of an elastic or elastic-perfectly-plastic " +
+                               "half-space; lower the load or refine the surface description");
+    }
+
+    // 3. Heating time: a surface point of body i crosses the contact in t_h = l / |V_i| (l the
+    // contact length along the sliding direction x), the grid resolves times of dx / |V_i| (one
+    // cell's transit). With l <= dx the heating time is at most one cell's transit and the flash
+    // temperature, which rises over t_h, is not resolved. l is the longest run of contact cells
+    // along x in any row (a contact spot's length); checked where a thermal model ran and a body
+    // slides.
+    double speed = 0.0;
+    for (const auto& body : model.workflow.scene.bodies) speed = std::max(speed, std::abs(body.speed));
+    const bool thermal = std::any_of(model.nodes.begin(), model.nodes.end(),
+                                     [](const ModelNode& node) { return node.needed && node.kind == "thermal"; });
+    if (thermal && speed > 0.0) {
+        Eigen::Index longest = 0;
+        for (Eigen::Index j = 0; j < ny; ++j) {
+            Eigen::Index run = 0;
+            for (Eigen::Index i = 0; i < nx; ++i) {
+                run = p(i, j) > 0.0 ? run + 1 : 0;
+                longest = std::max(longest, run);
+            }
+        }
+        const double length = static_cast<double>(longest) * grid.dx;
+        if (length <= grid.dx * (1.0 + 1e-12))
+            warnings.push_back("the heating time is not resolved: the contact is " + metres(length) +
+                               " long in the sliding direction, at most one cell (dx = " + metres(grid.dx) +
+                               "), so a surface point crosses it in l / |V| = " + format_double(length / speed) +
+                               " s, no longer than one cell's transit dx / |V| = " + format_double(grid.dx / speed) +
+                               " s (|V| = " + format_double(speed) +
+                               " m/s); the flash temperature needs a finer grid (scene.grid.points)");
+    }
+    return warnings;
 }
 
 }  // namespace tribosim::kernel

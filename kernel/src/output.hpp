@@ -79,6 +79,10 @@ void write_fields(const std::filesystem::path& folder, const Model& model, const
                   const std::string& suffix, bool every_only);
 
 json summary_json(const Model& model, const RunResult& result);
+// Checks of the final state against the validity limits of the models (docs/workflows.md,
+// "Validity warnings"): the contact at the edge of a non-periodic grid, the pressure at the
+// hardness over most of the contact, a heating time not resolved by the grid.
+std::vector<std::string> validity_warnings(const Model& model, const Store& store);
 json versions_json(const Model& model);
 std::string format_double(double value);
 

@@ -82,7 +82,9 @@ public:
         auto start = Clock::now();
         try {
             state_.load = loop_.load.at(0.0);
+            in_setup_ = true;
             run_steps(model_.setup_steps);
+            in_setup_ = false;
             run_increments();
         } catch (const RunStop& stop) {
             result_.status = stop.status;
@@ -216,6 +218,41 @@ private:
         set_activity("kernel, after node '%s'", node.spec.id.c_str());
         stats.seconds += seconds_since(node_start);
         ++stats.runs;
+        check_finite(node);
+    }
+
+    // A NaN or infinity in what a node just wrote (its fields and scalars) is that node's fault:
+    // the run stops there, naming the node, the quantity, the cell and the increment, before
+    // another node reads the value and the blame moves downstream.
+    void check_finite(const ModelNode& node) const {
+        auto when = [&] {
+            return in_setup_ ? std::string("in the setup pass") : "in increment " + std::to_string(state_.increment);
+        };
+        auto blame = [&](const std::string& what, double value) {
+            return RunStop(RunStatus::failed, "node '" + node.spec.id + "' (" + node.spec.plugin + ") wrote " +
+                                                  (std::isnan(value) ? "NaN" : "an infinite value") + " into " + what +
+                                                  " " + when() + "; the run is not reported as complete");
+        };
+        auto check_field = [&](const std::string& name, const Field& field, const std::string& layer) {
+            if (field.allFinite()) return;
+            for (Eigen::Index i = 0; i < field.rows(); ++i)
+                for (Eigen::Index j = 0; j < field.cols(); ++j)
+                    if (!std::isfinite(field(i, j)))
+                        throw blame("field '" + name + "'" + layer + " at cell (" + std::to_string(i) + ", " +
+                                        std::to_string(j) + ")",
+                                    field(i, j));
+        };
+        for (const auto* list : {&node.io.writes, &node.io.adds, &node.io.accumulates})
+            for (const auto& name : *list) {
+                if (auto it = store_.fields.find(name); it != store_.fields.end()) check_field(name, it->second, "");
+                if (auto it = store_.volumes.find(name); it != store_.volumes.end())
+                    for (int k = 0; k < it->second.nz(); ++k)
+                        check_field(name, it->second.layers[k], " (layer " + std::to_string(k) + ")");
+            }
+        const std::string prefix = node.spec.id + ".";
+        for (auto it = store_.scalars.lower_bound(prefix);
+             it != store_.scalars.end() && it->first.rfind(prefix, 0) == 0; ++it)
+            if (!std::isfinite(it->second)) throw blame("scalar '" + it->first + "'", it->second);
     }
 
     // Start of each iteration of a coupled group, before its nodes run again.
@@ -313,6 +350,7 @@ private:
     std::set<std::string> wanted_;
     LoopState state_;
     RunResult result_;
+    bool in_setup_ = false;  // the setup pass is running (for messages)
     std::vector<std::map<std::string, double>> rows_;
     // Preallocated per group: previous and current monitor value, previous relaxed field.
     std::vector<Field> previous_monitor_, current_monitor_, previous_relaxed_;

@@ -1,5 +1,7 @@
 // contact.test_linear: pressure = load / domain area everywhere (a uniform flat punch), with an
-// optional failure mode to test error paths (kernel tests only).
+// optional failure mode to test error paths (kernel tests only): an exception, a convergence
+// failure or a NaN written into one cell.
+#include <cmath>
 #include <stdexcept>
 
 #include "tribosim/sdk.hpp"
@@ -9,7 +11,7 @@ class LinearContact final : public tribosim::ContactModel {
 public:
     static tribosim::ParameterSchema schema() {
         return tribosim::ParameterSchema()
-            .string("fail", "where to fail on purpose", "never", {"never", "configure", "run", "converge"})
+            .string("fail", "where to fail on purpose", "never", {"never", "configure", "run", "converge", "nan"})
             .integer("fail_at_increment", "increment at which 'run'/'converge' failures happen", 0, {0, 1e9});
     }
     void configure(const tribosim::Params& params, const tribosim::Scene& scene) override {
@@ -29,6 +31,8 @@ public:
         const auto& grid = context.scene().grid;
         double wear = context.has_field("wear_depth." + lower_) ? context.field("wear_depth." + lower_).mean() : 0.0;
         context.output("pressure").setConstant(context.load() / grid.area());
+        // "nan": a careless division 0/0 in one cell, for the kernel's check of what a node wrote
+        if (context.increment() == fail_at_ && fail_ == "nan") context.output("pressure")(1, 0) = std::nan("");
         context.set_scalar("mean_pressure", context.output("pressure").mean());
         context.set_scalar("load", context.load());
         context.set_scalar("wear_seen", wear);

@@ -1,10 +1,11 @@
-// The tribosim command line: run, validate, plugins, graph, bench, new-plugin; each answers --help.
+// The tribosim command line: run, validate, compare, plugins, graph, bench, new-plugin; each answers --help.
 #include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "../bench/bench.hpp"
+#include "../compare.hpp"
 #include "../job.hpp"
 #include "../model.hpp"
 #include "../output.hpp"
@@ -25,6 +26,7 @@ usage:
   tribosim run WORKFLOW.json [--out DIR] [--force] [--set PATH=JSON ...] [--threads N]
                              [--log-level debug|info|warn|error] [--quiet]
   tribosim validate WORKFLOW.json [--set PATH=JSON ...]
+  tribosim compare RUN_DIR RUN_DIR... [--out DIR] [--force] [--noise-floor] [--quiet]
   tribosim plugins [--json] [NAME]                           (NAME: one plugin's schema)
   tribosim plugins --markdown NAME                           (its README parameter table)
   tribosim graph WORKFLOW.json [--set PATH=JSON ...]         (Graphviz dot on stdout)
@@ -71,6 +73,28 @@ Runs a workflow and writes its run folder (summary.json, series.csv, fields/, fi
 Checks the workflow, its plugins and their parameters without running anything.
 Exit code 0 when valid, 2 with one message per problem (file and JSON path) otherwise.)") +
                kSetHelp;
+    if (command == "compare")
+        return R"(usage: tribosim compare RUN_DIR RUN_DIR... [options]
+
+Compares the run folders of single runs (a run's variants/<name>/ folders, or any runs); the
+first is the base. Writes a new folder with
+  comparison.csv      every scalar of every run: value, base value, difference, relative difference
+  series.csv          the histories in long format: run, increment, quantity, value
+  figures/compare/series/<quantity>.svg  the histories overlaid, one line per run
+  figures/compare/fields/<field>.svg     the fields side by side on one colour scale, and below
+                                         each run's difference to the base
+  fields/compare/<field>.<run>-minus-<base>.npy  the differences
+
+  --out DIR        the comparison folder (default: runs/compare-<timestamp>)
+  --force          replace an existing comparison or run folder
+  --noise-floor    rerun the base (its workflow.json) with every node's 'tolerance' and every
+                   coupled group's tolerance 10x tighter, into noise_floor/; comparison.csv gets
+                   a column noise_floor (the change of each scalar that the tolerance alone
+                   causes) and above_noise (yes where a difference exceeds it)
+  --quiet          only warnings and errors on the console
+
+exit codes: 0 ok, 1 other failure, 2 bad input (a folder that is not a run folder)
+)";
     if (command == "graph")
         return std::string(R"(usage: tribosim graph WORKFLOW.json [--set PATH=JSON ...]
 
@@ -119,6 +143,7 @@ struct Arguments {
     bool json_output = false;
     bool markdown = false;
     bool help = false;
+    bool noise_floor = false;
     std::string dir;
     std::vector<std::string> rest;  // for bench
 };
@@ -134,9 +159,9 @@ Arguments parse(int argc, char** argv) {
     for (int i = 2; i < argc; ++i)
         if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") args.help = true;
     if (command_usage(args.command).empty())
-        throw InputError(args.command,
-                         std::string("unknown command") +
-                             suggestion(args.command, {"run", "validate", "plugins", "graph", "bench", "new-plugin"}));
+        throw InputError(args.command, std::string("unknown command") +
+                                           suggestion(args.command, {"run", "validate", "compare", "plugins", "graph",
+                                                                     "bench", "new-plugin"}));
     if (args.help) return args;
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
@@ -275,6 +300,15 @@ int main(int argc, char** argv) {
                 throw InputError("--markdown", "needs a plugin NAME, e.g. tribosim plugins --markdown wear.archard");
             if (args.positional.empty()) return list_plugins(registry, args.json_output);
             return describe_plugin(registry, args.positional[0], args.json_output, args.markdown);
+        }
+        if (args.command == "compare") {
+            CompareOptions options;
+            for (const auto& folder : args.positional) options.runs.emplace_back(folder);
+            options.out = args.job.out;
+            options.force = args.job.force;
+            options.noise_floor = args.noise_floor;
+            options.quiet = args.job.quiet;
+            return compare_job(options, registry);
         }
         if (args.command == "run" || args.command == "validate" || args.command == "graph") {
             if (args.positional.size() != 1) throw InputError(args.command, "expected one WORKFLOW.json");
