@@ -21,11 +21,12 @@ add_dependencies(kernel_tests tribosim tribosim_plugins test_plugins)
 add_test(NAME kernel COMMAND kernel_tests)
 set_tests_properties(kernel PROPERTIES LABELS "kernel")
 
-# Run-folder figures: cycle column, variant histories, wear maps and the contour routine.
-add_executable(kernel_figures_tests kernel/test_figures.cpp)
+# Run-folder figures: cycle column, variant histories, wear maps, the contour routine, field
+# figures and their PNG encoder, `tribosim compare`.
+add_executable(kernel_figures_tests kernel/test_figures.cpp kernel/test_compare.cpp)
 target_link_libraries(kernel_figures_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
 target_include_directories(kernel_figures_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
-add_dependencies(kernel_figures_tests tribosim tribosim_plugins)
+add_dependencies(kernel_figures_tests tribosim tribosim_plugins test_plugins)
 add_test(NAME kernel_figures COMMAND kernel_figures_tests)
 set_tests_properties(kernel_figures PROPERTIES LABELS "kernel")
 

@@ -182,10 +182,12 @@ RunResult execute(Model& model, const fs::path& folder, std::shared_ptr<spdlog::
     for (const auto& node : model.nodes)
         if (!node.needed) logger->info("skipping node '{}': {}", node.spec.id, node.prune_reason);
     RunResult result = run_model(model, store, options);
-    for (auto& warning : validity_warnings(model, store)) {
-        logger->warn("validity: {}", warning);
-        result.warnings.push_back("validity: " + warning);
-    }
+    // the validity of the models at the final state (a failed run's state is not a result)
+    if (result.status != RunStatus::failed)
+        for (auto& warning : validity_warnings(model, store)) {
+            logger->warn("validity: {}", warning);
+            result.warnings.push_back("validity: " + warning);
+        }
     // the history first: a run that fails below (a summary that cannot be written) keeps it
     write_json(folder / "workflow.json", model.workflow.resolved);
     if (model.workflow.loop.type == LoopProgram::Type::increments) {

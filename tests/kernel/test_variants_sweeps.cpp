@@ -126,7 +126,7 @@ TEST_CASE("validate and run check every variant before anything runs: exit 2 nam
     for (const Case& c :
          {Case{"variants={\"bad\": {\"nodes.limit.params.threshold\": -5}}", "nodes.limit.params.threshold"},
           Case{"variants={\"bad\": {\"nodes.contact.plugin\": \"contact.no_such\"}}", "nodes.contact.plugin"},
-          Case{"variants={\"bad\": {\"nodes.contact.params.fail\": \"sometimes\"}}", "nodes.contact.params.fail"}}) {
+          Case{"variants={\"bad\": {\"nodes.bottom.params.body\": \"nobody\"}}", "nodes.bottom.params.body"}}) {
         for (const std::string command : {"validate", "run"}) {
             const fs::path out = dir + "/" + command;
             std::string args = command + " " + workflow("variants_bisect.json") + " --set " + shell_quote(c.set);

@@ -190,6 +190,8 @@ Arguments parse(int argc, char** argv) {
                 throw InputError("--log-level", "must be debug, info, warn or error");
         } else if (arg == "--quiet")
             args.job.quiet = true;
+        else if (arg == "--noise-floor" && args.command == "compare")
+            args.noise_floor = true;
         else if (arg == "--json")
             args.json_output = true;
         else if (arg == "--markdown")
