@@ -216,16 +216,13 @@ void draw_field_figures(const std::vector<fs::path>& folders) {
     }
 }
 
-void write_comparison(const std::vector<fs::path>& folders, const std::vector<std::string>& labels,
-                      const fs::path& folder, const std::map<std::string, double>& noise_floor,
-                      const std::string& series_file, spdlog::logger& logger) {
-    std::vector<RunRecord> runs;
-    for (const auto& run_folder : folders) runs.push_back(read_run(run_folder));
-    const RunRecord& base = runs.front();
-    const auto units = units_of(base.workflow);
-    const bool with_floor = !noise_floor.empty();
+namespace {
 
-    // comparison.csv: one row per scalar and run (long format)
+// comparison.csv: one row per scalar and run (long format).
+void write_scalar_comparison(const std::vector<RunRecord>& runs, const std::vector<std::string>& labels,
+                             const fs::path& folder, const std::map<std::string, double>& noise_floor) {
+    const RunRecord& base = runs.front();
+    const bool with_floor = !noise_floor.empty();
     std::set<std::string> scalars;
     for (const auto& run : runs)
         for (const auto& [name, value] : run.scalars) scalars.insert(name);
@@ -254,8 +251,12 @@ void write_comparison(const std::vector<fs::path>& folders, const std::vector<st
         }
     }
     write_text(folder / "comparison.csv", csv.str());
+}
 
-    // histories: long format, and one figure per quantity with every run
+// The histories: in long format into `series_file` (unless empty), one figure per quantity.
+void write_series_comparison(const std::vector<RunRecord>& runs, const std::vector<std::string>& labels,
+                             const fs::path& folder, const std::string& series_file,
+                             const std::map<std::string, std::string>& units) {
     const std::set<std::string> loop_columns = {"increment", "time", "load", "sliding_distance", "cycle"};
     std::vector<std::string> quantities;
     for (const auto& run : runs)
@@ -301,8 +302,13 @@ void write_comparison(const std::vector<fs::path>& folders, const std::vector<st
                           sliding ? "sliding distance (m)" : "increment",
                           labelled(quantity, unit == units.end() ? "" : unit->second), lines, false);
     }
+}
 
-    // fields: side by side on one scale, the differences to the base below on a symmetric one
+// The final fields side by side on one scale, the differences to the base below on a symmetric one.
+void write_field_comparison(const std::vector<RunRecord>& runs, const std::vector<std::string>& labels,
+                            const fs::path& folder, const std::map<std::string, std::string>& units,
+                            spdlog::logger& logger) {
+    const RunRecord& base = runs.front();
     const auto [dx, dy] = cell_size(base.workflow);
     for (const auto& [stem, base_file] : field_files(base.folder)) {
         if (quantity_of(stem) != stem) continue;  // the final fields; not every increment's
@@ -348,6 +354,19 @@ void write_comparison(const std::vector<fs::path>& folders, const std::vector<st
         fs::create_directories(folder / "figures" / "compare" / "fields");
         write_field_svg(folder / "figures" / "compare" / "fields" / (stem + ".svg"), "compared: " + stem, dx, dy, rows);
     }
+}
+
+}  // namespace
+
+void write_comparison(const std::vector<fs::path>& folders, const std::vector<std::string>& labels,
+                      const fs::path& folder, const std::map<std::string, double>& noise_floor,
+                      const std::string& series_file, spdlog::logger& logger) {
+    std::vector<RunRecord> runs;
+    for (const auto& run_folder : folders) runs.push_back(read_run(run_folder));
+    const auto units = units_of(runs.front().workflow);
+    write_scalar_comparison(runs, labels, folder, noise_floor);
+    write_series_comparison(runs, labels, folder, series_file, units);
+    write_field_comparison(runs, labels, folder, units, logger);
 }
 
 int compare_job(const CompareOptions& options, PluginRegistry& registry) {

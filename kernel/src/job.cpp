@@ -1172,8 +1172,14 @@ int run_variants(const Workflow& workflow, const fs::path& folder, int threads, 
             compared.push_back(folder / "variants" / name);
             labels.push_back(name);
         }
-    if (!compared.empty()) draw_field_figures(compared);
-    if (compared.size() >= 2 && labels.front() == "base") write_comparison(compared, labels, folder, {}, "", *logger);
+    try {
+        if (!compared.empty()) draw_field_figures(compared);
+        if (compared.size() >= 2 && labels.front() == "base")
+            write_comparison(compared, labels, folder, {}, "", *logger);
+    } catch (const std::exception& error) {
+        // the variants' own results stand; only their comparison is missing
+        logger->warn("the variants could not be compared: {}", error.what());
+    }
     return worst;
 }
 

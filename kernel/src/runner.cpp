@@ -242,6 +242,14 @@ private:
                                         std::to_string(j) + ")",
                                     field(i, j));
         };
+        const std::string prefix = node.spec.id + ".";
+        for (auto it = store_.scalars.lower_bound(prefix);
+             it != store_.scalars.end() && it->first.rfind(prefix, 0) == 0; ++it)
+            if (!std::isfinite(it->second))
+                throw RunStop(RunStatus::failed, "scalar '" + it->first + "' of node '" + node.spec.id + "' is " +
+                                                     (std::isnan(it->second) ? "NaN" : "infinite") + " " + when() +
+                                                     " (written by " + node.spec.plugin +
+                                                     "); the run is not reported as complete");
         for (const auto* list : {&node.io.writes, &node.io.adds, &node.io.accumulates})
             for (const auto& name : *list) {
                 if (auto it = store_.fields.find(name); it != store_.fields.end()) check_field(name, it->second, "");
@@ -249,10 +257,6 @@ private:
                     for (int k = 0; k < it->second.nz(); ++k)
                         check_field(name, it->second.layers[k], " (layer " + std::to_string(k) + ")");
             }
-        const std::string prefix = node.spec.id + ".";
-        for (auto it = store_.scalars.lower_bound(prefix);
-             it != store_.scalars.end() && it->first.rfind(prefix, 0) == 0; ++it)
-            if (!std::isfinite(it->second)) throw blame("scalar '" + it->first + "'", it->second);
     }
 
     // Start of each iteration of a coupled group, before its nodes run again.

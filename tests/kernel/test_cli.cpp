@@ -440,8 +440,9 @@ TEST_CASE("tribosim plugins --markdown NAME prints the parameter table of the sc
           "| `body` | body |  | required | a scene body | body that gets the height |\n"
           "| `height` | number | m | `0` | [-1, 1] | height added everywhere |\n");
     CliResult choices = run_tribosim("plugins --markdown contact.test_linear", kPlugins);
-    CHECK_THAT(choices.output,
-               Catch::Contains("| `fail` | string |  | `\"never\"` | `never`, `configure`, `run`, `converge` |"));
+    CHECK_THAT(
+        choices.output,
+        Catch::Contains("| `fail` | string |  | `\"never\"` | `never`, `configure`, `run`, `converge`, `nan` |"));
     CHECK_THAT(choices.output, Catch::Contains("| `fail_at_increment` | integer | 1 | `0` | [0, 1000000000] |"));
     CliResult missing = run_tribosim("plugins --markdown", kPlugins);
     CHECK(missing.exit_code == 2);

@@ -31,12 +31,13 @@ public:
         const auto& grid = context.scene().grid;
         double wear = context.has_field("wear_depth." + lower_) ? context.field("wear_depth." + lower_).mean() : 0.0;
         context.output("pressure").setConstant(context.load() / grid.area());
-        // "nan": a careless division 0/0 in one cell, for the kernel's check of what a node wrote
-        if (context.increment() == fail_at_ && fail_ == "nan") context.output("pressure")(1, 0) = std::nan("");
         context.set_scalar("mean_pressure", context.output("pressure").mean());
         context.set_scalar("load", context.load());
         context.set_scalar("wear_seen", wear);
         context.report_convergence(1, 0.0, true);
+        // "nan": a careless 0/0 in one cell after the scalars, for the kernel's check of what a
+        // node wrote (the field, not a scalar, carries it)
+        if (context.increment() == fail_at_ && fail_ == "nan") context.output("pressure")(1, 0) = std::nan("");
     }
 
 private:
