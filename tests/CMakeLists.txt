@@ -15,17 +15,18 @@ target_compile_definitions(tribosim_cli_support PUBLIC
 target_link_libraries(tribosim_cli_support PUBLIC nlohmann_json::nlohmann_json)
 
 add_executable(kernel_tests kernel/test_json_util.cpp kernel/test_cli.cpp kernel/test_plugin_loader.cpp
-               kernel/test_runner.cpp kernel/test_shipped_workflows.cpp)
+               kernel/test_runner.cpp kernel/test_shipped_workflows.cpp kernel/test_variants_sweeps.cpp)
 target_link_libraries(kernel_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
 add_dependencies(kernel_tests tribosim tribosim_plugins test_plugins)
 add_test(NAME kernel COMMAND kernel_tests)
 set_tests_properties(kernel PROPERTIES LABELS "kernel")
 
-# Run-folder figures: cycle column, variant histories, wear maps and the contour routine.
-add_executable(kernel_figures_tests kernel/test_figures.cpp)
+# Run-folder figures: cycle column, variant histories, wear maps, the contour routine, field
+# figures and their PNG encoder, `tribosim compare`.
+add_executable(kernel_figures_tests kernel/test_figures.cpp kernel/test_compare.cpp)
 target_link_libraries(kernel_figures_tests PRIVATE tribosim_kernel tribosim_cli_support tribosim_catch_main)
 target_include_directories(kernel_figures_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
-add_dependencies(kernel_figures_tests tribosim tribosim_plugins)
+add_dependencies(kernel_figures_tests tribosim tribosim_plugins test_plugins)
 add_test(NAME kernel_figures COMMAND kernel_figures_tests)
 set_tests_properties(kernel_figures PROPERTIES LABELS "kernel")
 

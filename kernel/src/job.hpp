@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/logger.h>
+
 #include "model.hpp"
 #include "plugin_registry.hpp"
 #include "runner.hpp"
@@ -35,6 +37,10 @@ struct JobOptions {
 };
 
 int run_job(const JobOptions& options, PluginRegistry& registry);
+// One run of a built model (no sweep, no variants) into `folder` (which exists), written as a
+// single run writes its folder; the noise-floor rerun of `tribosim compare`.
+RunResult run_model_into(Model& model, const std::filesystem::path& folder,
+                         const std::shared_ptr<spdlog::logger>& logger);
 // `tribosim validate`: every check, nothing run. Prints what would run.
 int validate_job(const JobOptions& options, PluginRegistry& registry);
 // The checks of validate_job: the model that would run; throws InputError naming the key.
