@@ -5,6 +5,8 @@
 # shipped test main and passes; `tribosim new-plugin` scaffolds a plugin that builds against the
 # install, loads, and whose test fails as scaffolded, to be filled in. (docs/plugins.md)
 set -euo pipefail
+# (grep without -q reads the whole listing: grep -q exits at the first match and, under
+# pipefail, a listing longer than one write buffer then dies of SIGPIPE)
 build_dir=$1
 source_dir=$2
 work=$build_dir/test_tmp/out_of_tree
@@ -14,7 +16,7 @@ cmake --install "$build_dir" --prefix "$work/install" > "$work/install.log"
 # relocatable: move the installed tree and use it from its new place
 mv "$work/install" "$work/moved"
 prefix=$work/moved
-env -u TRIBOSIM_PLUGIN_PATH "$prefix/bin/tribosim" plugins | grep -q "contact.polonsky_keer"
+env -u TRIBOSIM_PLUGIN_PATH "$prefix/bin/tribosim" plugins | grep "contact.polonsky_keer" > /dev/null
 cmake -S "$source_dir/tests/out_of_tree/plugin" -B "$work/plugin_build" -G Ninja \
       -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
 cmake --build "$work/plugin_build" > "$work/build.log"
@@ -25,7 +27,7 @@ fi
 ctest --test-dir "$work/plugin_build" --output-on-failure > "$work/unit_test.log" \
     || { cat "$work/unit_test.log"; echo "the out-of-tree plugin's unit test failed"; exit 1; }
 export TRIBOSIM_PLUGIN_PATH=$work/plugin_build
-"$prefix/bin/tribosim" plugins | grep -q "criterion.max_pressure"
+"$prefix/bin/tribosim" plugins | grep "criterion.max_pressure" > /dev/null
 "$prefix/bin/tribosim" run "$source_dir/tests/out_of_tree/max_pressure.json" --quiet --out "$work/run"
 grep -q '"limit.failed": 0' "$work/run/summary.json" || { echo "expected the 2 GPa limit to hold at 10 N"; exit 1; }
 "$prefix/bin/tribosim" run "$source_dir/tests/out_of_tree/max_pressure.json" --quiet --out "$work/run_high" \
@@ -37,7 +39,7 @@ grep -q '"limit.failed": 1' "$work/run_high/summary.json" || { echo "expected th
 cmake -S "$work/scaffold" -B "$work/scaffold_build" -G Ninja \
       -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/scaffold_configure.log"
 cmake --build "$work/scaffold_build" > "$work/scaffold_build.log"
-TRIBOSIM_PLUGIN_PATH=$work/scaffold_build "$prefix/bin/tribosim" plugins | grep -q "wear.scaffolded_law" \
+TRIBOSIM_PLUGIN_PATH=$work/scaffold_build "$prefix/bin/tribosim" plugins | grep "wear.scaffolded_law" > /dev/null \
     || { echo "the scaffolded plugin is not listed"; exit 1; }
 if "$work/scaffold_build/wear_scaffolded_law_tests" > "$work/scaffold_test.log" 2>&1; then
     echo "the scaffolded test passed; it must fail until it is written"; exit 1

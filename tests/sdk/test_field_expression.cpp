@@ -134,6 +134,12 @@ TEST_CASE("over a grid: closed forms and the scalar program cell by cell", "[fie
         CHECK(first_cell_outside(temperature, 301.0) == 0);
         CHECK(!first_cell_outside(temperature, 300.0).has_value());
     }
+    SECTION("an expression not compiled is a logic error, not a crash") {
+        FieldExpression empty;
+        Field result;
+        CHECK_THROWS_AS(empty.evaluate(std::span<const Field* const>{}, rows, cols, result), std::logic_error);
+        CHECK_THROWS_AS(empty.evaluate(std::span<const double>{}), std::logic_error);
+    }
     SECTION("fields of another shape are refused") {
         FieldExpression expression("temperature.pin * 2", {});
         const Field small = Field::Zero(2, 2);

@@ -311,6 +311,7 @@ FieldExpression::FieldExpression(const std::string& text, const std::map<std::st
 }
 
 double FieldExpression::evaluate(std::span<const double> values) const {
+    if (program_.empty()) throw std::logic_error("field expression: evaluated before it was compiled");
     if (values.size() != field_names_.size())
         throw std::invalid_argument("field expression '" + text_ + "': " + std::to_string(field_names_.size()) +
                                     " field values expected, got " + std::to_string(values.size()));
@@ -334,6 +335,7 @@ double FieldExpression::evaluate(std::span<const double> values) const {
 
 void FieldExpression::evaluate(std::span<const Field* const> fields, Eigen::Index rows, Eigen::Index cols,
                                Field& result) {
+    if (program_.empty()) throw std::logic_error("field expression: evaluated before it was compiled");
     if (fields.size() != field_names_.size())
         throw std::invalid_argument("field expression '" + text_ + "': " + std::to_string(field_names_.size()) +
                                     " fields expected, got " + std::to_string(fields.size()));
