@@ -2,7 +2,8 @@
 # Installs the Debian packages tribosim needs to build and test. Idempotent.
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libfftw3-dev nlohmann-json3-dev libboost-dev
-          libboost-filesystem-dev libspdlog-dev catch2 zlib1g-dev)
+          libboost-filesystem-dev libspdlog-dev catch2 zlib1g-dev
+          libzip-dev libpugixml-dev libhdf5-dev python3-h5py python3-numpy)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

@@ -33,6 +33,13 @@ set_target_properties(tribosim_numerics PROPERTIES EXPORT_NAME numerics OUTPUT_N
 # The numerics speak the contract's types (Grid, Field, Scene; SurfaceContribution is a SurfaceModel).
 target_link_libraries(tribosim_numerics PUBLIC tribosim::sdk FFTW3::fftw3 Threads::Threads)
 target_compile_options(tribosim_numerics PRIVATE -Wall -Wextra)
+# Measured-topography readers (topography_formats.cpp): X3P is a zip of XML + binary, Zygo .datx is HDF5.
+# libzip through pkg-config: Debian's libzip CMake package also demands the zipcmp tools
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(pugixml REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_link_libraries(tribosim_numerics PRIVATE PkgConfig::LIBZIP pugixml::pugixml HDF5::HDF5)
 
 install(TARGETS tribosim_sdk tribosim_numerics EXPORT tribosimTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

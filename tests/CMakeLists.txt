@@ -108,3 +108,16 @@ if(TRIBOSIM_SANITIZE)
   add_custom_target(sanitized_input_tests DEPENDS input_reader_tests input_fuzz_tests robust_runs_tests hostile_input_tests tribosim
                                                   test_plugins surface_measured_tests convolution_tests)
 endif()
+
+# Measured-topography formats: files written by Python (zipfile/xml.etree, h5py, struct) by the
+# published layouts, then read value by value (tests/sdk/topography).
+add_test(NAME topography_files_written
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sdk/topography/write_topography_files.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/topography_files)
+set_tests_properties(topography_files_written PROPERTIES FIXTURES_SETUP topography_files)
+add_executable(topography_format_tests sdk/topography/test_topography_formats.cpp)
+target_link_libraries(topography_format_tests PRIVATE tribosim::sdk tribosim::numerics tribosim_catch_main)
+target_compile_definitions(topography_format_tests
+                           PRIVATE TRIBOSIM_TOPOGRAPHY_FILES="${CMAKE_CURRENT_BINARY_DIR}/topography_files")
+add_test(NAME topography_formats COMMAND topography_format_tests)
+set_tests_properties(topography_formats PROPERTIES FIXTURES_REQUIRED topography_files)

@@ -1,0 +1,56 @@
+#pragma once
+// Readers of measured topography in instrument formats, in SI units taken from the file:
+//   X3P  ISO 25178-72 (ISO 5436-2) zip: main.xml + bindata/data.bin (+ bindata/valid.bin)
+//   GSF  Gwyddion Simple Field: text header + float32 little endian
+//   DATX Zygo HDF5: dataset /Measurement/<channel> with X/Y/Z Converter and No Data attributes
+//   SUR  Digital Surf: 512-byte header per object + int16/int32 little endian
+// Every defect is a tribosim::InputError whose `where` is "file" or "file:key" / "file@offset"
+// (the XML element, header key or HDF5 attribute; the byte offset in a binary header). Sizes
+// are checked against kMaxTopographyPoints and the file length before anything is allocated.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tribosim/grid.hpp"
+
+namespace tribosim::numerics {
+
+inline constexpr std::size_t kMaxTopographyPoints = std::size_t{1} << 27;  // as kMaxNpyElements
+
+using MissingMask = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
+
+struct Topography {
+    Field height;                       // m, indexed (i along x, j along y); NaN where not measured
+    MissingMask missing;                // same shape; true where the instrument gave no value
+    double dx = 0.0;                    // pixel size along x, m
+    double dy = 0.0;                    // pixel size along y, m
+    std::string format;                 // "x3p", "gsf", "datx", "sur"
+    std::string channel;                // the channel read (datx dataset, sur object name); empty if single
+    std::vector<std::string> channels;  // channels the file holds
+    std::size_t missing_count() const;
+};
+
+// "x3p", "gsf", "datx", "sur", "gwy", "npy" from the first bytes of the file ("PK" with a
+// main.xml entry, "Gwyddion Simple Field", the HDF5 signature, "DIGITAL SURF"/"DSCOMPRESSED",
+// "GWYP", "\x93NUMPY"); empty if none matches (a text file). Throws InputError if unreadable.
+std::string detect_topography_format(const std::string& path);
+
+Topography read_x3p(const std::string& path);
+Topography read_gsf(const std::string& path);
+// `channel`: the dataset name under /Measurement; empty: "Surface".
+Topography read_datx(const std::string& path, const std::string& channel = "");
+// `channel`: the object index (0-based, as text) or object name of a multi-layer file; empty:
+// the first object.
+Topography read_sur(const std::string& path, const std::string& channel = "");
+// Dispatches on `format` ("x3p", "gsf", "datx", "sur"); throws InputError for others, naming
+// them ("gwy": the native Gwyddion container is not read).
+Topography read_topography(const std::string& path, const std::string& format, const std::string& channel = "");
+
+// Metres per length unit: m, mm, um / µm, nm, pm, A / Å, and the datx spellings Meters,
+// MilliMeters, MicroMeters, NanoMeters, Angstroms. Throws InputError(where, ...) otherwise.
+double length_unit_in_metres(const std::string& unit, const std::string& where);
+
+}  // namespace tribosim::numerics

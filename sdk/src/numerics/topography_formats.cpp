@@ -1,0 +1,693 @@
+#include "tribosim/numerics/topography_formats.hpp"
+
+#include <hdf5.h>
+#include <zip.h>
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "tribosim/errors.hpp"
+
+namespace tribosim::numerics {
+
+std::size_t Topography::missing_count() const {
+    return static_cast<std::size_t>(missing.count());
+}
+
+namespace {
+
+std::string trimmed(std::string text) {
+    const auto keep = [](unsigned char c) { return !(std::isspace(c) || c == '\0'); };
+    text.erase(text.begin(), std::find_if(text.begin(), text.end(), keep));
+    text.erase(std::find_if(text.rbegin(), text.rend(), keep).base(), text.end());
+    return text;
+}
+
+std::string at_offset(const std::string& path, std::uint64_t offset) {
+    return path + "@" + std::to_string(offset);
+}
+
+double parse_number(const std::string& text, const std::string& where) {
+    const std::string value = trimmed(text);
+    if (value.empty()) throw InputError(where, "no value");
+    errno = 0;
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    if (end != value.c_str() + value.size() || errno == ERANGE || !std::isfinite(number))
+        throw InputError(where, "'" + value + "' is not a finite number");
+    return number;
+}
+
+// A dimension: a positive integer no larger than kMaxTopographyPoints.
+std::size_t parse_dimension(const std::string& text, const std::string& where) {
+    const std::string value = trimmed(text);
+    if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 12)
+        throw InputError(where, "'" + value + "' is not a positive integer");
+    const auto number = std::stoull(value);
+    if (number == 0) throw InputError(where, "is 0");
+    if (number > kMaxTopographyPoints)
+        throw InputError(where, value + " exceeds the limit of " + std::to_string(kMaxTopographyPoints) + " points");
+    return static_cast<std::size_t>(number);
+}
+
+void check_points(std::size_t nx, std::size_t ny, const std::string& where) {
+    if (nx == 0 || ny == 0) throw InputError(where, "a dimension is 0");
+    if (nx > kMaxTopographyPoints / ny)
+        throw InputError(where, std::to_string(nx) + " x " + std::to_string(ny) + " points exceed the limit of " +
+                                    std::to_string(kMaxTopographyPoints));
+    if (nx < 2 || ny < 2) throw InputError(where, "needs at least 2 x 2 points");
+}
+
+Topography empty_topography(std::size_t nx, std::size_t ny, double dx, double dy, const std::string& format,
+                            const std::string& where) {
+    if (!(dx > 0.0) || !(dy > 0.0) || !std::isfinite(dx) || !std::isfinite(dy)) {
+        std::ostringstream message;
+        message << "pixel size " << dx << " x " << dy << " m is not positive and finite";
+        throw InputError(where, message.str());
+    }
+    Topography topography;
+    topography.height = Field::Zero(static_cast<Eigen::Index>(nx), static_cast<Eigen::Index>(ny));
+    topography.missing = MissingMask::Constant(static_cast<Eigen::Index>(nx), static_cast<Eigen::Index>(ny), false);
+    topography.dx = dx;
+    topography.dy = dy;
+    topography.format = format;
+    return topography;
+}
+
+// Stores one value in metres; NaN is a missing point, an infinite value an error.
+void store(Topography& topography, Eigen::Index i, Eigen::Index j, double value, const std::string& path) {
+    if (std::isnan(value)) {
+        topography.height(i, j) = std::numeric_limits<double>::quiet_NaN();
+        topography.missing(i, j) = true;
+    } else if (!std::isfinite(value)) {
+        throw InputError(path, "height at (" + std::to_string(i) + ", " + std::to_string(j) + ") is infinite");
+    } else {
+        topography.height(i, j) = value;
+    }
+}
+
+template <typename T>
+T little_endian(const unsigned char* bytes) {
+    static_assert(std::endian::native == std::endian::little, "big-endian hosts are not supported");
+    T value;
+    std::memcpy(&value, bytes, sizeof(T));
+    return value;
+}
+
+std::uint64_t file_size(const std::string& path) {
+    std::error_code error;
+    const auto size = std::filesystem::file_size(path, error);
+    if (error) throw InputError(path, "cannot be read: " + error.message());
+    return size;
+}
+
+std::ifstream open_binary(const std::string& path) {
+    std::ifstream stream(path, std::ios::binary);
+    if (!stream) throw InputError(path, "cannot be opened");
+    return stream;
+}
+
+std::vector<unsigned char> read_bytes(std::ifstream& stream, std::uint64_t offset, std::size_t count,
+                                      const std::string& path) {
+    std::vector<unsigned char> bytes(count);
+    stream.seekg(static_cast<std::streamoff>(offset));
+    stream.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(count));
+    if (static_cast<std::size_t>(stream.gcount()) != count)
+        throw InputError(at_offset(path, offset), "file truncated: " + std::to_string(count) + " bytes expected");
+    return bytes;
+}
+
+// --- X3P ------------------------------------------------------------------------------------
+
+struct ZipCloser {
+    void operator()(zip_t* archive) const { zip_discard(archive); }
+};
+using Zip = std::unique_ptr<zip_t, ZipCloser>;
+
+Zip open_zip(const std::string& path) {
+    int error = 0;
+    zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY, &error);
+    if (archive == nullptr) throw InputError(path, "not a readable zip archive (an X3P file is a zip)");
+    return Zip(archive);
+}
+
+// The uncompressed entry `name`, refused if its declared size differs from `expected` (or
+// exceeds `limit` when `expected` is 0) before anything is allocated.
+std::vector<unsigned char> zip_entry(zip_t* archive, const std::string& name, std::uint64_t expected,
+                                     std::uint64_t limit, const std::string& path) {
+    zip_stat_t stat;
+    zip_stat_init(&stat);
+    if (zip_stat(archive, name.c_str(), 0, &stat) != 0 || !(stat.valid & ZIP_STAT_SIZE))
+        throw InputError(path + ":" + name, "entry missing from the archive");
+    if (expected != 0 && stat.size != expected)
+        throw InputError(path + ":" + name, "holds " + std::to_string(stat.size) + " bytes, the header declares " +
+                                                std::to_string(expected));
+    if (stat.size > limit)
+        throw InputError(path + ":" + name,
+                         std::to_string(stat.size) + " bytes exceed the limit of " + std::to_string(limit));
+    std::unique_ptr<zip_file_t, decltype(&zip_fclose)> file(zip_fopen(archive, name.c_str(), 0), &zip_fclose);
+    if (!file) throw InputError(path + ":" + name, "cannot be opened (compression or encryption not supported)");
+    std::vector<unsigned char> bytes(stat.size);
+    std::uint64_t done = 0;
+    while (done < stat.size) {
+        const auto got = zip_fread(file.get(), bytes.data() + done, stat.size - done);
+        if (got <= 0)
+            throw InputError(path + ":" + name, "truncated or corrupt after " + std::to_string(done) + " bytes");
+        done += static_cast<std::uint64_t>(got);
+    }
+    return bytes;
+}
+
+pugi::xml_node required_child(const pugi::xml_node& parent, const char* name, const std::string& path,
+                              const std::string& parent_key) {
+    const auto child = parent.child(name);
+    const std::string key = parent_key.empty() ? name : parent_key + "/" + name;
+    if (!child) throw InputError(path + ":main.xml:" + key, "missing");
+    return child;
+}
+
+std::string key_of(const std::string& parent, const char* name) {
+    return parent + "/" + name;
+}
+
+struct X3pAxis {
+    std::string type;       // I (incremental) or A (absolute)
+    std::string data_type;  // I, L, F, D
+    double increment = 1.0;
+    double offset = 0.0;
+};
+
+X3pAxis x3p_axis(const pugi::xml_node& axes, const char* name, const std::string& path) {
+    const std::string key = std::string("Record1/Axes/") + name;
+    const auto node = required_child(axes, name, path, "Record1/Axes");
+    X3pAxis axis;
+    axis.type = trimmed(required_child(node, "AxisType", path, key).child_value());
+    if (const auto type = node.child("DataType")) axis.data_type = trimmed(type.child_value());
+    if (const auto increment = node.child("Increment"))
+        axis.increment = parse_number(increment.child_value(), path + ":main.xml:" + key_of(key, "Increment"));
+    if (const auto offset = node.child("Offset"))
+        axis.offset = parse_number(offset.child_value(), path + ":main.xml:" + key_of(key, "Offset"));
+    return axis;
+}
+
+}  // namespace
+
+Topography read_x3p(const std::string& path) {
+    const Zip archive = open_zip(path);
+    const auto xml_bytes = zip_entry(archive.get(), "main.xml", 0, 64u << 20, path);
+    pugi::xml_document document;
+    const auto parsed = document.load_buffer(xml_bytes.data(), xml_bytes.size());
+    if (!parsed)
+        throw InputError(path + ":main.xml@" + std::to_string(parsed.offset),
+                         std::string("not well-formed XML: ") + parsed.description());
+    const auto root = document.document_element();
+    const std::string root_name = root.name();
+    if (root_name.size() < 9 || root_name.compare(root_name.size() - 9, 9, "ISO5436_2") != 0)
+        throw InputError(path + ":main.xml", "root element '" + root_name + "' is not ISO5436_2");
+    const auto record1 = required_child(root, "Record1", path, "");
+    const std::string feature = trimmed(required_child(record1, "FeatureType", path, "Record1").child_value());
+    if (feature != "SUR")
+        throw InputError(path + ":main.xml:Record1/FeatureType", "'" + feature + "' is not SUR (an areal surface)");
+    const auto axes = required_child(record1, "Axes", path, "Record1");
+    const X3pAxis cx = x3p_axis(axes, "CX", path), cy = x3p_axis(axes, "CY", path), cz = x3p_axis(axes, "CZ", path);
+    if (cx.type != "I" || cy.type != "I")
+        throw InputError(path + ":main.xml:Record1/Axes/" + (cx.type != "I" ? "CX" : "CY") + "/AxisType",
+                         "only incremental (I) lateral axes are read (absolute coordinates are a point cloud)");
+    if (cz.type != "A") throw InputError(path + ":main.xml:Record1/Axes/CZ/AxisType", "must be A (absolute)");
+    std::size_t bytes_per_point = 0;
+    if (cz.data_type == "I")
+        bytes_per_point = 2;
+    else if (cz.data_type == "L" || cz.data_type == "F")
+        bytes_per_point = 4;
+    else if (cz.data_type == "D")
+        bytes_per_point = 8;
+    else
+        throw InputError(path + ":main.xml:Record1/Axes/CZ/DataType",
+                         "'" + cz.data_type + "' is not one of I, L, F, D");
+
+    const auto record3 = required_child(root, "Record3", path, "");
+    if (record3.child("ListDimension"))
+        throw InputError(path + ":main.xml:Record3/ListDimension", "point lists are not read (a matrix is needed)");
+    const auto matrix = required_child(record3, "MatrixDimension", path, "Record3");
+    const std::string mkey = path + ":main.xml:Record3/MatrixDimension/";
+    const auto nx =
+        parse_dimension(required_child(matrix, "SizeX", path, "Record3/MatrixDimension").child_value(), mkey + "SizeX");
+    const auto ny =
+        parse_dimension(required_child(matrix, "SizeY", path, "Record3/MatrixDimension").child_value(), mkey + "SizeY");
+    const auto nz =
+        parse_dimension(required_child(matrix, "SizeZ", path, "Record3/MatrixDimension").child_value(), mkey + "SizeZ");
+    if (nz != 1) throw InputError(mkey + "SizeZ", "is " + std::to_string(nz) + "; a surface has 1 layer");
+    check_points(nx, ny, mkey + "SizeX");
+    const auto link = required_child(record3, "DataLink", path, "Record3");
+    const std::string data_name =
+        trimmed(required_child(link, "PointDataLink", path, "Record3/DataLink").child_value());
+    // X3P lengths are metres by the standard (ISO 5436-2: SI units throughout).
+    Topography topography =
+        empty_topography(nx, ny, cx.increment, cy.increment, "x3p", path + ":main.xml:Record1/Axes");
+    const std::size_t points = nx * ny;
+    const auto data = zip_entry(archive.get(), data_name, points * bytes_per_point, points * 8, path);
+    std::vector<unsigned char> valid;
+    if (const auto valid_link = link.child("ValidPointsLink")) {
+        const std::string valid_name = trimmed(valid_link.child_value());
+        valid = zip_entry(archive.get(), valid_name, (points + 7) / 8, points, path);
+    }
+    const bool integer = cz.data_type == "I" || cz.data_type == "L";
+    for (std::size_t k = 0; k < points; ++k) {
+        const auto i = static_cast<Eigen::Index>(k % nx), j = static_cast<Eigen::Index>(k / nx);  // x fastest
+        const unsigned char* bytes = data.data() + k * bytes_per_point;
+        double value = 0.0;
+        if (cz.data_type == "I")
+            value = little_endian<std::int16_t>(bytes);
+        else if (cz.data_type == "L")
+            value = little_endian<std::int32_t>(bytes);
+        else if (cz.data_type == "F")
+            value = little_endian<float>(bytes);
+        else
+            value = little_endian<double>(bytes);
+        // valid.bin: one bit per point, least significant bit first, 1 = measured
+        if (!valid.empty() && ((valid[k / 8] >> (k % 8)) & 1u) == 0) value = std::numeric_limits<double>::quiet_NaN();
+        // integer data are codes: z = offset + increment * code (ISO 5436-2, axis CZ)
+        if (integer && !std::isnan(value)) value = cz.offset + cz.increment * value;
+        store(topography, i, j, value, path + ":" + data_name);
+    }
+    return topography;
+}
+
+// --- GSF ------------------------------------------------------------------------------------
+
+Topography read_gsf(const std::string& path) {
+    static const std::string magic = "Gwyddion Simple Field 1.0\n";
+    const auto size = file_size(path);
+    auto stream = open_binary(path);
+    constexpr std::size_t kMaxHeader = 65536;
+    std::string header(static_cast<std::size_t>(std::min<std::uint64_t>(size, kMaxHeader)), '\0');
+    stream.read(header.data(), static_cast<std::streamsize>(header.size()));
+    if (header.compare(0, magic.size(), magic) != 0)
+        throw InputError(at_offset(path, 0), "does not start with 'Gwyddion Simple Field 1.0'");
+    const auto end = header.find('\0');
+    if (end == std::string::npos) throw InputError(path, "header not terminated by NUL within 65536 bytes");
+    const std::size_t data_offset = end + (4 - end % 4);  // 1 to 4 NULs pad the header to 4n bytes
+    for (std::size_t k = end; k < data_offset; ++k)
+        if (k >= header.size() || header[k] != '\0')
+            throw InputError(at_offset(path, k), "header padding is not NUL bytes");
+    std::map<std::string, std::string> values;
+    std::istringstream lines(header.substr(magic.size(), end - magic.size()));
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (trimmed(line).empty()) continue;
+        const auto equals = line.find('=');
+        if (equals == std::string::npos) throw InputError(path, "header line '" + trimmed(line) + "' has no '='");
+        values[trimmed(line.substr(0, equals))] = trimmed(line.substr(equals + 1));
+    }
+    const auto value = [&](const std::string& key) {
+        const auto found = values.find(key);
+        if (found == values.end()) throw InputError(path + ":" + key, "missing from the header");
+        return found->second;
+    };
+    const auto nx = parse_dimension(value("XRes"), path + ":XRes");
+    const auto ny = parse_dimension(value("YRes"), path + ":YRes");
+    check_points(nx, ny, path + ":XRes");
+    const double xy_unit = length_unit_in_metres(value("XYUnits"), path + ":XYUnits");
+    const double z_unit = length_unit_in_metres(value("ZUnits"), path + ":ZUnits");
+    const double x_real = parse_number(value("XReal"), path + ":XReal") * xy_unit;
+    const double y_real = parse_number(value("YReal"), path + ":YReal") * xy_unit;
+    const std::uint64_t expected = data_offset + std::uint64_t{4} * nx * ny;
+    if (size != expected)
+        throw InputError(path, "is " + std::to_string(size) + " bytes; XRes x YRes = " + std::to_string(nx) + " x " +
+                                   std::to_string(ny) + " float32 after a " + std::to_string(data_offset) +
+                                   "-byte header need " + std::to_string(expected));
+    Topography topography = empty_topography(nx, ny, x_real / nx, y_real / ny, "gsf", path + ":XReal");
+    const auto data = read_bytes(stream, data_offset, 4 * nx * ny, path);
+    for (std::size_t k = 0; k < nx * ny; ++k)  // row by row, x fastest
+        store(topography, static_cast<Eigen::Index>(k % nx), static_cast<Eigen::Index>(k / nx),
+              little_endian<float>(data.data() + 4 * k) * z_unit, path);
+    return topography;
+}
+
+// --- DATX (HDF5) -----------------------------------------------------------------------------
+namespace {
+
+class H5Handle {
+public:
+    H5Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+    H5Handle(const H5Handle&) = delete;
+    H5Handle& operator=(const H5Handle&) = delete;
+    ~H5Handle() {
+        if (id_ >= 0) close_(id_);
+    }
+    hid_t get() const { return id_; }
+    bool valid() const { return id_ >= 0; }
+
+private:
+    hid_t id_;
+    herr_t (*close_)(hid_t);
+};
+
+struct Converter {
+    std::string category;
+    std::string base_unit;
+    std::vector<double> parameters;
+};
+
+// One member of a compound attribute: read through a memory compound holding only that member
+// (HDF5 converts compound types by member name).
+std::string string_member(hid_t attribute, hid_t file_type, const char* name, const std::string& where) {
+    const int index = H5Tget_member_index(file_type, name);
+    if (index < 0) throw InputError(where, std::string("has no member '") + name + "'");
+    H5Handle member(H5Tget_member_type(file_type, static_cast<unsigned>(index)), H5Tclose);
+    if (H5Tget_class(member.get()) != H5T_STRING) throw InputError(where, std::string(name) + " is not a string");
+    H5Handle space(H5Aget_space(attribute), H5Sclose);
+    const auto count = H5Sget_simple_extent_npoints(space.get());
+    if (count < 1 || count > 1024) throw InputError(where, "holds no element");
+    H5Handle string_type(H5Tcopy(member.get()), H5Tclose);
+    const bool variable = H5Tis_variable_str(member.get()) > 0;
+    const std::size_t element = variable ? sizeof(char*) : H5Tget_size(member.get());
+    H5Handle memory(H5Tcreate(H5T_COMPOUND, element), H5Tclose);
+    H5Tinsert(memory.get(), name, 0, string_type.get());
+    std::vector<unsigned char> buffer(element * static_cast<std::size_t>(count), 0);
+    if (H5Aread(attribute, memory.get(), buffer.data()) < 0) throw InputError(where, std::string(name) + " unreadable");
+    std::string text;
+    if (variable) {
+        char* pointer = nullptr;
+        std::memcpy(&pointer, buffer.data(), sizeof pointer);
+        if (pointer != nullptr) text = pointer;
+        H5Dvlen_reclaim(memory.get(), space.get(), H5P_DEFAULT, buffer.data());
+    } else {
+        text.assign(reinterpret_cast<const char*>(buffer.data()),
+                    strnlen(reinterpret_cast<const char*>(buffer.data()), element));
+    }
+    return trimmed(text);
+}
+
+std::vector<double> doubles_member(hid_t attribute, hid_t file_type, const char* name, const std::string& where) {
+    const int index = H5Tget_member_index(file_type, name);
+    if (index < 0) throw InputError(where, std::string("has no member '") + name + "'");
+    H5Handle member(H5Tget_member_type(file_type, static_cast<unsigned>(index)), H5Tclose);
+    H5Handle space(H5Aget_space(attribute), H5Sclose);
+    const auto count = H5Sget_simple_extent_npoints(space.get());
+    if (count < 1 || count > 1024) throw InputError(where, "holds no element");
+    std::vector<double> values;
+    if (H5Tget_class(member.get()) == H5T_VLEN) {
+        H5Handle vlen(H5Tvlen_create(H5T_NATIVE_DOUBLE), H5Tclose);
+        H5Handle memory(H5Tcreate(H5T_COMPOUND, sizeof(hvl_t)), H5Tclose);
+        H5Tinsert(memory.get(), name, 0, vlen.get());
+        std::vector<hvl_t> buffer(static_cast<std::size_t>(count));
+        if (H5Aread(attribute, memory.get(), buffer.data()) < 0)
+            throw InputError(where, std::string(name) + " unreadable");
+        const auto* first = static_cast<const double*>(buffer[0].p);
+        if (first != nullptr) values.assign(first, first + std::min<std::size_t>(buffer[0].len, 64));
+        H5Dvlen_reclaim(memory.get(), space.get(), H5P_DEFAULT, buffer.data());
+    } else if (H5Tget_class(member.get()) == H5T_ARRAY && H5Tget_array_ndims(member.get()) == 1) {
+        hsize_t length = 0;
+        H5Tget_array_dims2(member.get(), &length);
+        if (length == 0 || length > 64) throw InputError(where, std::string(name) + " has a bad length");
+        H5Handle array(H5Tarray_create2(H5T_NATIVE_DOUBLE, 1, &length), H5Tclose);
+        H5Handle memory(H5Tcreate(H5T_COMPOUND, sizeof(double) * length), H5Tclose);
+        H5Tinsert(memory.get(), name, 0, array.get());
+        std::vector<double> buffer(static_cast<std::size_t>(length * static_cast<hsize_t>(count)));
+        if (H5Aread(attribute, memory.get(), buffer.data()) < 0)
+            throw InputError(where, std::string(name) + " unreadable");
+        values.assign(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(length));
+    } else {
+        throw InputError(where, std::string(name) + " is not a list of numbers");
+    }
+    return values;
+}
+
+Converter read_converter(hid_t dataset, const char* name, const std::string& path) {
+    const std::string where = path + ":" + name;
+    if (H5Aexists(dataset, name) <= 0) throw InputError(where, "attribute missing");
+    H5Handle attribute(H5Aopen(dataset, name, H5P_DEFAULT), H5Aclose);
+    H5Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    if (!attribute.valid() || H5Tget_class(type.get()) != H5T_COMPOUND)
+        throw InputError(where, "is not a compound (Category, BaseUnit, Parameters)");
+    return {string_member(attribute.get(), type.get(), "Category", where),
+            string_member(attribute.get(), type.get(), "BaseUnit", where),
+            doubles_member(attribute.get(), type.get(), "Parameters", where)};
+}
+
+double first_number_attribute(hid_t dataset, const char* name, const std::string& path) {
+    const std::string where = path + ":" + name;
+    if (H5Aexists(dataset, name) <= 0) throw InputError(where, "attribute missing");
+    H5Handle attribute(H5Aopen(dataset, name, H5P_DEFAULT), H5Aclose);
+    H5Handle type(H5Aget_type(attribute.get()), H5Tclose);
+    H5Handle space(H5Aget_space(attribute.get()), H5Sclose);
+    const auto count = H5Sget_simple_extent_npoints(space.get());
+    const auto type_class = H5Tget_class(type.get());
+    if (count < 1 || count > 1024 || (type_class != H5T_FLOAT && type_class != H5T_INTEGER))
+        throw InputError(where, "is not a number");
+    std::vector<double> values(static_cast<std::size_t>(count));
+    if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, values.data()) < 0) throw InputError(where, "unreadable");
+    return values[0];
+}
+
+}  // namespace
+
+Topography read_datx(const std::string& path, const std::string& channel) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as InputError, not printed
+    if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file (a .datx file is HDF5)");
+    H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) throw InputError(path, "HDF5 file cannot be opened (truncated or corrupt)");
+    if (H5Lexists(file.get(), "/Measurement", H5P_DEFAULT) <= 0)
+        throw InputError(path + ":/Measurement", "group missing (not a Zygo .datx file)");
+    std::vector<std::string> channels;
+    {
+        H5Handle group(H5Gopen2(file.get(), "/Measurement", H5P_DEFAULT), H5Gclose);
+        H5G_info_t info;
+        if (!group.valid() || H5Gget_info(group.get(), &info) < 0)
+            throw InputError(path + ":/Measurement", "is not a group");
+        for (hsize_t k = 0; k < info.nlinks && k < 256; ++k) {
+            char name[256] = {};
+            if (H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT) > 0)
+                channels.emplace_back(name);
+        }
+    }
+    const std::string selected = channel.empty() ? "Surface" : channel;
+    const std::string dataset_path = "/Measurement/" + selected;
+    if (std::find(channels.begin(), channels.end(), selected) == channels.end()) {
+        std::string list;
+        for (const auto& name : channels) list += (list.empty() ? "" : ", ") + name;
+        throw InputError(path + ":" + dataset_path, "missing (/Measurement holds: " + list + ")");
+    }
+    H5Handle dataset(H5Dopen2(file.get(), dataset_path.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!dataset.valid()) throw InputError(path + ":" + dataset_path, "is not a dataset");
+    H5Handle space(H5Dget_space(dataset.get()), H5Sclose);
+    if (H5Sget_simple_extent_ndims(space.get()) != 2)
+        throw InputError(path + ":" + dataset_path, "is not a 2-D dataset");
+    hsize_t dims[2] = {0, 0};
+    H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+    if (dims[0] > kMaxTopographyPoints || dims[1] > kMaxTopographyPoints)
+        throw InputError(path + ":" + dataset_path,
+                         "dimensions exceed the limit of " + std::to_string(kMaxTopographyPoints) + " points");
+    // rows along y, columns along x (the X Converter describes the columns)
+    const auto ny = static_cast<std::size_t>(dims[0]), nx = static_cast<std::size_t>(dims[1]);
+    check_points(nx, ny, path + ":" + dataset_path);
+    H5Handle type(H5Dget_type(dataset.get()), H5Tclose);
+    const auto type_class = H5Tget_class(type.get());
+    if (type_class != H5T_FLOAT && type_class != H5T_INTEGER)
+        throw InputError(path + ":" + dataset_path, "is not numeric");
+    const std::string where = path + ":" + dataset_path;
+    const Converter x = read_converter(dataset.get(), "X Converter", where);
+    const Converter y = read_converter(dataset.get(), "Y Converter", where);
+    const Converter z = read_converter(dataset.get(), "Z Converter", where);
+    for (const auto* converter : {&x, &y}) {
+        const char* name = converter == &x ? ":X Converter" : ":Y Converter";
+        if (converter->category != "LateralCat")
+            throw InputError(where + name, "Category '" + converter->category + "' is not LateralCat");
+        if (converter->parameters.size() < 2)
+            throw InputError(where + name, "Parameters hold no pixel size (second entry, m)");
+    }
+    const double z_unit = length_unit_in_metres(z.base_unit, where + ":Z Converter:BaseUnit");
+    const double no_data = first_number_attribute(dataset.get(), "No Data", where);
+    Topography topography = empty_topography(nx, ny, x.parameters[1], y.parameters[1], "datx", where + ":X Converter");
+    topography.channel = selected;
+    topography.channels = channels;
+    // the data are read in the file's dataset storage (chunked or compressed by HDF5 itself)
+    std::vector<double> values(nx * ny);
+    if (H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
+        throw InputError(where, "data cannot be read (truncated or corrupt)");
+    for (std::size_t k = 0; k < nx * ny; ++k) {
+        const double value = values[k] == no_data ? std::numeric_limits<double>::quiet_NaN() : values[k] * z_unit;
+        store(topography, static_cast<Eigen::Index>(k % nx), static_cast<Eigen::Index>(k / nx), value, where);
+    }
+    return topography;
+}
+
+// --- SUR ------------------------------------------------------------------------------------
+
+Topography read_sur(const std::string& path, const std::string& channel) {
+    constexpr std::size_t kHeader = 512;
+    const auto size = file_size(path);
+    auto stream = open_binary(path);
+    std::uint64_t offset = 0;
+    int objects = 1;
+    std::vector<std::string> names;
+    for (int object = 0; object < objects; ++object) {
+        if (offset + kHeader > size)
+            throw InputError(at_offset(path, offset),
+                             "file truncated: object " + std::to_string(object) + " needs a 512-byte header");
+        const auto header = read_bytes(stream, offset, kHeader, path);
+        const std::string signature(reinterpret_cast<const char*>(header.data()), 12);
+        if (signature == "DSCOMPRESSED")
+            throw InputError(at_offset(path, offset), "compressed Digital Surf data are not read; save uncompressed");
+        if (signature != "DIGITAL SURF") throw InputError(at_offset(path, offset), "signature is not 'DIGITAL SURF'");
+        const auto field = [&](std::size_t at) { return at_offset(path, offset + at); };
+        if (little_endian<std::int16_t>(&header[12]) != 0)
+            throw InputError(field(12), "format is not 0 (PC, little endian)");
+        if (object == 0) {
+            objects = std::max<int>(1, little_endian<std::int16_t>(&header[14]));
+            if (objects > 1024) throw InputError(field(14), "declares " + std::to_string(objects) + " objects");
+        }
+        const std::string name = trimmed(std::string(reinterpret_cast<const char*>(&header[20]),
+                                                     strnlen(reinterpret_cast<const char*>(&header[20]), 30)));
+        names.push_back(name);
+        const int type = little_endian<std::int16_t>(&header[18]);
+        const int non_measured = little_endian<std::int16_t>(&header[86]);
+        const int bits = little_endian<std::int16_t>(&header[98]);
+        const std::int32_t min_point = little_endian<std::int32_t>(&header[100]);
+        const std::int32_t nx_signed = little_endian<std::int32_t>(&header[108]);
+        const std::int32_t ny_signed = little_endian<std::int32_t>(&header[112]);
+        const std::int32_t total = little_endian<std::int32_t>(&header[116]);
+        const int comment = little_endian<std::uint16_t>(&header[334]);
+        const int private_zone = little_endian<std::uint16_t>(&header[336]);
+        if (bits != 16 && bits != 32) throw InputError(field(98), std::to_string(bits) + " bits per point (16 or 32)");
+        if (nx_signed <= 0 || ny_signed <= 0)
+            throw InputError(field(108), "points per line and lines must be positive");
+        const auto nx = static_cast<std::size_t>(nx_signed), ny = static_cast<std::size_t>(ny_signed);
+        if (nx > kMaxTopographyPoints / ny)
+            throw InputError(field(108), std::to_string(nx) + " x " + std::to_string(ny) +
+                                             " points exceed the limit of " + std::to_string(kMaxTopographyPoints));
+        if (total != nx_signed * ny_signed)
+            throw InputError(field(116), "total points " + std::to_string(total) + " differ from " +
+                                             std::to_string(nx) + " x " + std::to_string(ny));
+        const std::uint64_t data_offset = offset + kHeader + static_cast<std::uint64_t>(comment + private_zone);
+        const std::uint64_t data_bytes = static_cast<std::uint64_t>(nx) * ny * static_cast<std::uint64_t>(bits / 8);
+        if (data_offset + data_bytes > size)
+            throw InputError(at_offset(path, data_offset),
+                             "file truncated: " + std::to_string(data_bytes) + " data bytes declared, " +
+                                 std::to_string(size > data_offset ? size - data_offset : 0) + " present");
+        const bool wanted = channel.empty() ? object == 0 : (channel == name || channel == std::to_string(object));
+        if (wanted) {
+            if (type != 2) throw InputError(field(18), "object type " + std::to_string(type) + " is not a surface (2)");
+            check_points(nx, ny, field(108));
+            const auto unit_text = [&](std::size_t at) {
+                return std::string(reinterpret_cast<const char*>(&header[at]),
+                                   strnlen(reinterpret_cast<const char*>(&header[at]), 16));
+            };
+            const double x_unit = length_unit_in_metres(unit_text(180), field(180));
+            const double y_unit = length_unit_in_metres(unit_text(196), field(196));
+            const double z_unit = length_unit_in_metres(unit_text(212), field(212));
+            const double dx = little_endian<float>(&header[120]) * x_unit;
+            const double dy = little_endian<float>(&header[124]) * y_unit;
+            const double dz = little_endian<float>(&header[128]) * z_unit;
+            const double z_offset = little_endian<float>(&header[474]) * z_unit;
+            if (!std::isfinite(dz) || dz == 0.0) throw InputError(field(128), "z spacing is zero or not finite");
+            Topography topography = empty_topography(nx, ny, dx, dy, "sur", field(120));
+            topography.channel = name;
+            const auto data = read_bytes(stream, data_offset, static_cast<std::size_t>(data_bytes), path);
+            for (std::size_t k = 0; k < nx * ny; ++k) {  // line by line, points of a line along x
+                const std::int32_t code = bits == 16 ? little_endian<std::int16_t>(data.data() + 2 * k)
+                                                     : little_endian<std::int32_t>(data.data() + 4 * k);
+                // non-measured points carry min_point - 2 when the flag at offset 86 is set
+                const bool missing =
+                    non_measured == 1 && static_cast<std::int64_t>(code) == std::int64_t{min_point} - 2;
+                store(topography, static_cast<Eigen::Index>(k % nx), static_cast<Eigen::Index>(k / nx),
+                      missing ? std::numeric_limits<double>::quiet_NaN() : code * dz + z_offset, path);
+            }
+            // the names of all objects, for the error message of a wrong channel and the report
+            std::uint64_t next = data_offset + data_bytes;
+            for (int later = object + 1; later < objects && next + kHeader <= size; ++later) {
+                const auto more = read_bytes(stream, next, kHeader, path);
+                names.push_back(trimmed(std::string(reinterpret_cast<const char*>(&more[20]),
+                                                    strnlen(reinterpret_cast<const char*>(&more[20]), 30))));
+                const auto mx = little_endian<std::int32_t>(&more[108]), my = little_endian<std::int32_t>(&more[112]);
+                const int mb = little_endian<std::int16_t>(&more[98]);
+                if (mx <= 0 || my <= 0 || (mb != 16 && mb != 32)) break;
+                next += kHeader + little_endian<std::uint16_t>(&more[334]) + little_endian<std::uint16_t>(&more[336]) +
+                        static_cast<std::uint64_t>(mx) * static_cast<std::uint64_t>(my) * (mb / 8);
+            }
+            topography.channels = names;
+            return topography;
+        }
+        offset = data_offset + data_bytes;
+    }
+    std::string list;
+    for (std::size_t k = 0; k < names.size(); ++k) list += (k ? ", " : "") + std::to_string(k) + " '" + names[k] + "'";
+    throw InputError(path, "no object '" + channel + "' (objects: " + list + ")");
+}
+
+// --- detection and dispatch ------------------------------------------------------------------
+
+std::string detect_topography_format(const std::string& path) {
+    auto stream = open_binary(path);
+    char head[32] = {};
+    stream.read(head, sizeof head);
+    const std::string start(head, static_cast<std::size_t>(stream.gcount()));
+    const auto starts = [&](const std::string& magic) { return start.compare(0, magic.size(), magic) == 0; };
+    if (starts("PK\x03\x04")) {
+        int error = 0;
+        zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY, &error);
+        if (archive != nullptr) {
+            const bool x3p = zip_name_locate(archive, "main.xml", 0) >= 0;
+            zip_discard(archive);
+            if (x3p) return "x3p";
+        }
+        return "";
+    }
+    if (starts("Gwyddion Simple Field")) return "gsf";
+    if (starts("\x89HDF\r\n\x1a\n")) return "datx";
+    if (starts("DIGITAL SURF") || starts("DSCOMPRESSED")) return "sur";
+    if (starts("GWYP")) return "gwy";
+    if (starts("\x93NUMPY")) return "npy";
+    return "";
+}
+
+Topography read_topography(const std::string& path, const std::string& format, const std::string& channel) {
+    if (format != "datx" && format != "sur" && !channel.empty())
+        throw InputError(path, "a " + format + " file holds one channel; channel '" + channel + "' cannot be chosen");
+    if (format == "x3p") return read_x3p(path);
+    if (format == "gsf") return read_gsf(path);
+    if (format == "datx") return read_datx(path, channel);
+    if (format == "sur") return read_sur(path, channel);
+    if (format == "gwy")
+        throw InputError(path, "the native Gwyddion container (.gwy) is not read; export the channel as .gsf");
+    throw InputError(path, "format '" + format + "' is not a topography format");
+}
+
+double length_unit_in_metres(const std::string& unit_text, const std::string& where) {
+    const std::string unit = trimmed(unit_text);
+    static const std::pair<const char*, double> units[] = {{"m", 1.0},
+                                                           {"mm", 1e-3},
+                                                           {"um", 1e-6},
+                                                           {"\xC2\xB5m", 1e-6},
+                                                           {"\xCE\xBCm", 1e-6},
+                                                           {"\xB5m", 1e-6},
+                                                           {"nm", 1e-9},
+                                                           {"pm", 1e-12},
+                                                           {"A", 1e-10},
+                                                           {"\xC3\x85", 1e-10},
+                                                           {"\xC5", 1e-10},
+                                                           {"Meters", 1.0},
+                                                           {"MilliMeters", 1e-3},
+                                                           {"MicroMeters", 1e-6},
+                                                           {"NanoMeters", 1e-9},
+                                                           {"PicoMeters", 1e-12},
+                                                           {"Angstroms", 1e-10}};
+    for (const auto& [name, metres] : units)
+        if (unit == name) return metres;
+    throw InputError(where, "unknown length unit '" + unit + "' (m, mm, um, nm, pm, A; datx: Meters ... NanoMeters)");
+}
+
+}  // namespace tribosim::numerics

@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+"""Writes measured-topography files by the published layouts, independently of tribosim:
+X3P (ISO 25178-72 / ISO 5436-2) with zipfile + xml.etree, Zygo-structured .datx with h5py,
+Gwyddion .gsf and Digital Surf .sur with struct. Next to each file NAME it writes
+NAME.expected.npy (heights in m, shape (nx, ny) indexed (x, y), NaN where not measured) and
+NAME.pixel (dx dy in m). Usage: write_topography_files.py OUTPUT_DIR"""
+import hashlib
+import os
+import struct
+import sys
+import uuid
+import xml.etree.ElementTree as ET
+import zipfile
+
+import h5py
+import numpy as np
+
+out = sys.argv[1]
+os.makedirs(out, exist_ok=True)
+rng = np.random.default_rng(20261216)
+
+
+def expect(name, heights_yx, dx, dy):
+    """heights_yx: rows along y (as stored); saved transposed to (x, y)."""
+    np.save(os.path.join(out, name + ".expected.npy"), np.ascontiguousarray(heights_yx.T, dtype=np.float64))
+    with open(os.path.join(out, name + ".pixel"), "w") as f:
+        f.write(f"{dx!r} {dy!r}\n")
+
+
+# --- X3P ---------------------------------------------------------------------------------
+NS = "http://www.opengps.eu/2008/ISO5436_2"
+ET.register_namespace("p", NS)
+
+
+def axis(parent, name, axis_type, data_type, increment, offset):
+    node = ET.SubElement(parent, name)
+    ET.SubElement(node, "AxisType").text = axis_type
+    if data_type is not None:
+        ET.SubElement(node, "DataType").text = data_type
+    ET.SubElement(node, "Increment").text = repr(increment)
+    ET.SubElement(node, "Offset").text = repr(offset)
+
+
+def write_x3p(name, stored_yx, data_type, dx, dy, z_increment=1.0, z_offset=0.0, valid_yx=None):
+    ny, nx = stored_yx.shape
+    root = ET.Element(f"{{{NS}}}ISO5436_2")
+    record1 = ET.SubElement(root, "Record1")
+    ET.SubElement(record1, "Revision").text = "ISO5436 - 2000"
+    ET.SubElement(record1, "FeatureType").text = "SUR"
+    axes = ET.SubElement(record1, "Axes")
+    axis(axes, "CX", "I", "D", dx, 0.0)
+    axis(axes, "CY", "I", "D", dy, 0.0)
+    axis(axes, "CZ", "A", data_type, z_increment, z_offset)
+    record2 = ET.SubElement(root, "Record2")
+    ET.SubElement(record2, "Date").text = "2026-12-16T00:00:00.0+00:00"
+    instrument = ET.SubElement(record2, "Instrument")
+    for key, value in (("Manufacturer", "synthetic"), ("Model", "python"), ("Serial", "0"), ("Version", "1")):
+        ET.SubElement(instrument, key).text = value
+    ET.SubElement(record2, "CalibrationDate").text = "2026-12-16T00:00:00.0+00:00"
+    probe = ET.SubElement(record2, "ProbingSystem")
+    ET.SubElement(probe, "Type").text = "NonContacting"
+    ET.SubElement(probe, "Identification").text = "none"
+    ET.SubElement(record2, "Comment").text = "written by write_topography_files.py"
+    record3 = ET.SubElement(root, "Record3")
+    matrix = ET.SubElement(record3, "MatrixDimension")
+    ET.SubElement(matrix, "SizeX").text = str(nx)
+    ET.SubElement(matrix, "SizeY").text = str(ny)
+    ET.SubElement(matrix, "SizeZ").text = "1"
+    dtype = {"I": "<i2", "L": "<i4", "F": "<f4", "D": "<f8"}[data_type]
+    data = np.ascontiguousarray(stored_yx, dtype=dtype).tobytes()  # x fastest, then y
+    link = ET.SubElement(record3, "DataLink")
+    ET.SubElement(link, "PointDataLink").text = "bindata/data.bin"
+    ET.SubElement(link, "MD5ChecksumPointData").text = hashlib.md5(data).hexdigest()
+    files = {"bindata/data.bin": data}
+    if valid_yx is not None:
+        ET.SubElement(link, "ValidPointsLink").text = "bindata/valid.bin"
+        files["bindata/valid.bin"] = np.packbits(valid_yx.ravel().astype(np.uint8), bitorder="little").tobytes()
+    record4 = ET.SubElement(root, "Record4")
+    ET.SubElement(record4, "ChecksumFile").text = "md5checksum.hex"
+    xml = ET.tostring(root, xml_declaration=True, encoding="UTF-8")
+    path = os.path.join(out, name)
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("main.xml", xml)
+        for entry, content in files.items():
+            archive.writestr(entry, content)
+        archive.writestr("md5checksum.hex", hashlib.md5(xml).hexdigest() + " *main.xml\n")
+    return path
+
+
+ny, nx = 30, 40
+heights = rng.normal(0.0, 1e-6, (ny, nx))
+heights[3, 5] = heights[17, 22] = np.nan  # not measured: NaN in float data
+write_x3p("double.x3p", heights, "D", 0.5e-6, 0.7e-6)
+expect("double.x3p", heights, 0.5e-6, 0.7e-6)
+
+single = rng.normal(0.0, 2e-6, (ny, nx)).astype(np.float32)
+valid = rng.random((ny, nx)) > 0.05
+write_x3p("single.x3p", single, "F", 1.25e-6, 1.25e-6, valid_yx=valid)
+expect("single.x3p", np.where(valid, single.astype(np.float64), np.nan), 1.25e-6, 1.25e-6)
+
+for data_type, dtype, limit in (("I", np.int16, 30000), ("L", np.int32, 2000000000)):
+    codes = rng.integers(-limit, limit, (ny, nx)).astype(dtype)
+    valid = rng.random((ny, nx)) > 0.1
+    increment, offset = 3.1e-10, 2.5e-6
+    name = f"int{8 * np.dtype(dtype).itemsize}.x3p"
+    write_x3p(name, codes, data_type, 2e-6, 1e-6, increment, offset, valid)
+    expect(name, np.where(valid, offset + increment * codes.astype(np.float64), np.nan), 2e-6, 1e-6)
+
+# --- GSF (Gwyddion Simple Field, gwyddion.net/documentation/user-guide-en/gsf.html) -------
+gsf_heights = rng.normal(0.0, 0.4, (ny, nx)).astype(np.float32)  # in um
+gsf_heights[0, 0] = gsf_heights[29, 39] = np.nan
+header = ("Gwyddion Simple Field 1.0\n"
+          f"XRes = {nx}\nYRes = {ny}\nXReal = {nx * 0.8e-6!r}\nYReal = {ny * 0.95e-6!r}\n"
+          "XYUnits = m\nZUnits = um\nTitle = synthetic\n").encode()
+header += b"\0" * (4 - len(header) % 4)
+with open(os.path.join(out, "field.gsf"), "wb") as f:
+    f.write(header + gsf_heights.astype("<f4").tobytes())
+expect("field.gsf", gsf_heights.astype(np.float64) * 1e-6, nx * 0.8e-6 / nx, ny * 0.95e-6 / ny)
+
+# --- Zygo .datx (HDF5): /Measurement/Surface with X/Y/Z Converter and No Data ---------------
+datx_heights = rng.normal(0.0, 150.0, (ny, nx))  # nm
+no_data = np.finfo(np.float64).max
+datx_heights[4, 4] = datx_heights[10, 30] = no_data
+with h5py.File(os.path.join(out, "zygo.datx"), "w") as f:
+    text = h5py.string_dtype()
+    # variable-length strings (Surface) and fixed-length ones (Intensity); Parameters as 4 doubles
+    variable = np.dtype([("Category", text), ("BaseUnit", text), ("Parameters", "<f8", (4,))])
+    fixed = np.dtype([("Category", "S16"), ("BaseUnit", "S16"), ("Parameters", "<f8", (4,))])
+
+    def converter(category, unit, parameters, converter_dtype=variable):
+        value = np.empty(1, dtype=converter_dtype)
+        value[0] = (category, unit, np.array(parameters, dtype=np.float64))
+        return value
+
+    guid = "{" + str(uuid.UUID(int=7)) + "}"
+    surface = f.create_dataset(f"Data/Surface/{guid}", data=datx_heights)
+    surface.attrs["X Converter"] = converter("LateralCat", "Pixels", [0.0, 0.6e-6, 0.0, 0.0])
+    surface.attrs["Y Converter"] = converter("LateralCat", "Pixels", [0.0, 0.65e-6, 0.0, 0.0])
+    surface.attrs["Z Converter"] = converter("HeightCat", "NanoMeters", [0.0, 6.328e-7, 0.5, 1.0])
+    surface.attrs["Unit"] = np.array(["NanoMeters"], dtype=text)
+    surface.attrs["No Data"] = np.array([no_data])
+    intensity = f.create_dataset(f"Data/Intensity/{guid}", data=np.arange(nx * ny, dtype=np.float64).reshape(ny, nx))
+    intensity.attrs["X Converter"] = converter("LateralCat", "Pixels", [0.0, 0.6e-6, 0.0, 0.0], fixed)
+    intensity.attrs["Y Converter"] = converter("LateralCat", "Pixels", [0.0, 0.65e-6, 0.0, 0.0], fixed)
+    intensity.attrs["Z Converter"] = converter("HeightCat", "Meters", [0.0, 0.0, 0.0, 0.0], fixed)
+    intensity.attrs["No Data"] = np.array([-1.0])
+    f.create_group("Measurement")
+    f["Measurement/Surface"] = surface  # hard links, as Mx writes them
+    f["Measurement/Intensity"] = intensity
+expect("zygo.datx", np.where(datx_heights == no_data, np.nan, datx_heights * 1e-9), 0.6e-6, 0.65e-6)
+expect("zygo_intensity.datx", np.arange(nx * ny, dtype=np.float64).reshape(ny, nx), 0.6e-6, 0.65e-6)
+
+
+# --- Digital Surf .sur: 512-byte header per object (little endian, PC format 0) -----------
+def sur_object(name, codes_yx, bits, spacing, units, z_offset, n_objects, min_point, non_measured, comment=b"",
+               private=b""):
+    lines, points = codes_yx.shape
+    h = bytearray(512)
+    h[0:12] = b"DIGITAL SURF"
+    struct.pack_into("<hhhh", h, 12, 0, n_objects, 1, 2)  # PC format, objects, version, surface
+    h[20:20 + len(name)] = name.encode("latin1")
+    struct.pack_into("<hh", h, 86, non_measured, 1)
+    struct.pack_into("<hiiiii", h, 98, bits, min_point, int(codes_yx.max()), points, lines, points * lines)
+    struct.pack_into("<fff", h, 120, *spacing)
+    for k, unit in enumerate(units):  # step units x, y, z at 180, 196, 212
+        h[180 + 16 * k:180 + 16 * k + len(unit)] = unit
+    struct.pack_into("<hh", h, 334, len(comment), len(private))
+    struct.pack_into("<fff", h, 466, 0.0, 0.0, z_offset)
+    dtype = "<i2" if bits == 16 else "<i4"
+    return bytes(h) + comment + private + np.ascontiguousarray(codes_yx, dtype=dtype).tobytes()
+
+
+def f32(value):
+    return float(np.float32(value))
+
+
+codes32 = rng.integers(-10**8, 10**8, (ny, nx)).astype(np.int32)
+first = sur_object("HEIGHT", codes32, 32, (0.5, 0.75, 2e-5), (b"\xb5m", b"\xb5m", b"\xb5m"), 1.5, 2, -10**8, 0,
+                   comment=b"ten bytes.", private=b"six..!")
+codes16 = rng.integers(-3000, 3000, (ny, nx)).astype(np.int16)
+min16 = int(codes16.min())
+missing16 = rng.random((ny, nx)) < 0.08
+codes16[missing16] = min16 - 2  # non-measured points: min_point - 2
+second = sur_object("ROUGHNESS", codes16, 16, (2.0, 2.0, 0.25), (b"um", b"um", b"nm"), 0.0, 2, min16, 1)
+with open(os.path.join(out, "layers.sur"), "wb") as f:
+    f.write(first + second)
+expect("layers.sur", codes32 * (f32(2e-5) * 1e-6) + f32(1.5) * 1e-6, f32(0.5) * 1e-6, f32(0.75) * 1e-6)
+expect("layers_roughness.sur", np.where(missing16, np.nan, codes16 * (f32(0.25) * 1e-9) + 0.0), f32(2.0) * 1e-6,
+       f32(2.0) * 1e-6)
+print("written to", out)
