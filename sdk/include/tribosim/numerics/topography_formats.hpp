@@ -20,7 +20,8 @@ namespace tribosim::numerics {
 
 inline constexpr std::size_t kMaxTopographyPoints = std::size_t{1} << 27;  // as kMaxNpyElements
 
-using MissingMask = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
+// the storage order of Field, so that linear indices of both agree
+using MissingMask = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct Topography {
     Field height;                       // m, indexed (i along x, j along y); NaN where not measured
