@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "tribosim/numerics/npy.hpp"
 #include "tribosim/numerics/random_surface.hpp"
@@ -440,4 +441,135 @@ TEST_CASE("example data file of workflows/examples/measured_surface.json") {
     INFO("ra " << context.scalar("ra") << " rq " << context.scalar("rq") << " sk " << context.scalar("skewness"));
     REQUIRE(context.scalar("ra") > 0.1e-6);
     REQUIRE(context.scalar("ra") < 0.3e-6);
+}
+
+namespace {
+
+// A Gwyddion Simple Field file written byte by byte: header, NUL padding to 4n bytes,
+// float32 little endian row by row (x fastest); heights in `z_unit`.
+std::string write_gsf(const std::string& name, const Field& height, double dx, double dy, const std::string& z_unit,
+                      double per_unit) {
+    const auto nx = height.rows(), ny = height.cols();
+    std::ostringstream header;
+    header.precision(17);
+    header << "Gwyddion Simple Field 1.0\nXRes = " << nx << "\nYRes = " << ny << "\nXReal = " << nx * dx
+           << "\nYReal = " << ny * dy << "\nXYUnits = m\nZUnits = " << z_unit << "\n";
+    std::string bytes = header.str();
+    bytes.append(4 - bytes.size() % 4, '\0');
+    for (Eigen::Index j = 0; j < ny; ++j)
+        for (Eigen::Index i = 0; i < nx; ++i) {
+            const float value = static_cast<float>(height(i, j) / per_unit);
+            bytes.append(reinterpret_cast<const char*>(&value), sizeof value);
+        }
+    const auto path = (scratch_dir() / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("instrument file: units and pixel from the file, missing points an error or filled") {
+    const double pixel = 2e-6;
+    const Scene scene = make_scene(16, 12, pixel, Boundary::non_periodic, steel(), steel());
+    Field measured(16, 12);
+    for (int i = 0; i < 16; ++i)
+        for (int j = 0; j < 12; ++j) measured(i, j) = 1e-6 * (0.25 * i - 0.5 * j);  // a plane: harmonic
+    Field stored = measured;
+    stored(5, 6) = stored(9, 3) = std::nan("");
+    // heights in um; float32 of these quarter-steps is exact, so are the values back in metres
+    const auto path = write_gsf("plane.gsf", stored, pixel, pixel, "um", 1e-6);
+    const std::map<std::string, ParamValue> base{{"file", path}, {"levelling", std::string("none")}};
+
+    SECTION("missing points without fill: the file and the count") {
+        CHECK_THAT(import_error(scene, base).what(),
+                   Catch::Contains("plane.gsf") && Catch::Contains("2 of 192 points are not measured"));
+    }
+    SECTION("harmonic fill restores the plane; filled fraction reported") {
+        auto values = base;
+        values["fill"] = std::string("harmonic");
+        TestContext context(scene);
+        const Field height = import(scene, values, &context);
+        CHECK((height - measured).cwiseAbs().maxCoeff() < 1e-12 * 1e-6);
+        CHECK(context.scalars.at("filled_fraction") == 2.0 / 192.0);
+    }
+    SECTION("mean and nearest fills") {
+        auto values = base;
+        values["fill"] = std::string("nearest");
+        const Field nearest = import(scene, values);
+        CHECK((nearest(5, 6) == measured(4, 6) || nearest(5, 6) == measured(6, 6) || nearest(5, 6) == measured(5, 5) ||
+               nearest(5, 6) == measured(5, 7)));
+        values["fill"] = std::string("mean");
+        const Field mean = import(scene, values);
+        CHECK(mean(5, 6) == Approx((measured.sum() - measured(5, 6) - measured(9, 3)) / 190).epsilon(1e-12));
+    }
+    SECTION("the file states the units and pixel: contradicting parameters are refused") {
+        auto values = base;
+        values["fill"] = std::string("mean");
+        values["height_unit"] = 1e-6;
+        CHECK_THAT(import_error(scene, values).what(),
+                   Catch::Contains("height_unit") && Catch::Contains("states its units"));
+        values.erase("height_unit");
+        values["pixel_size"] = std::vector<double>{1e-6};
+        CHECK_THAT(import_error(scene, values).what(), Catch::Contains("pixel_size") && Catch::Contains("disagrees"));
+        values.erase("pixel_size");
+        values["channel"] = std::string("Intensity");
+        CHECK_THAT(import_error(scene, values).what(), Catch::Contains("channel") && Catch::Contains("one channel"));
+    }
+    SECTION("format auto recognises the content under any extension") {
+        auto values = base;
+        values["fill"] = std::string("harmonic");
+        fs::copy_file(path, scratch_dir() / "plane.txt", fs::copy_options::overwrite_existing);
+        values["file"] = (scratch_dir() / "plane.txt").string();
+        CHECK((import(scene, values) - measured).cwiseAbs().maxCoeff() < 1e-12 * 1e-6);
+    }
+}
+
+TEST_CASE("NaN in a .npy file is a missing point once a fill is chosen; text matrices refuse NaN") {
+    const Scene scene = make_scene(6, 5, 1e-6, Boundary::non_periodic, steel(), steel());
+    Field plane(6, 5);
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 5; ++j) plane(i, j) = 1e-7 * i + 2e-7 * j;
+    Field with_hole = plane;
+    with_hole(2, 2) = std::nan("");
+    const auto path = (scratch_dir() / "hole.npy").string();
+    numerics::write_npy(path, with_hole);
+    std::map<std::string, ParamValue> values{
+        {"file", path}, {"pixel_size", std::vector<double>{1e-6}}, {"levelling", std::string("none")}};
+    CHECK_THAT(import_error(scene, values).what(), Catch::Contains("hole.npy") && Catch::Contains("not finite"));
+    values["fill"] = std::string("harmonic");
+    CHECK((import(scene, values) - plane).cwiseAbs().maxCoeff() < 1e-12 * 1e-6);
+    values["file"] = write_text("hole.txt", matrix_text(with_hole, 1.0, " "));
+    CHECK_THAT(import_error(scene, values).what(), Catch::Contains("hole.txt:3") && Catch::Contains("not finite"));
+}
+
+TEST_CASE("form removal through the plugin: sphere radius reported, roughness left") {
+    const int n = 64;
+    const double pixel = 1e-6, radius = 3e-3, amplitude = 20e-9;
+    const Scene scene = make_scene(n, n, pixel, Boundary::non_periodic, steel(), steel());
+    Field sphere(n, n), rough(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const double x = (i - 0.5 * (n - 1)) * pixel, y = (j - 0.5 * (n - 1)) * pixel;
+            // odd in x and y about the centre with whole periods: orthogonal to the fit
+            rough(i, j) = amplitude * std::sin(2 * std::numbers::pi * 3 * x / (n * pixel)) *
+                          std::sin(2 * std::numbers::pi * 4 * y / (n * pixel));
+            sphere(i, j) = std::sqrt(radius * radius - x * x - y * y) - radius + rough(i, j);
+        }
+    const auto path = write_raw_npy("sphere.npy", 1, "<f8", false, n, n,
+                                    std::vector<char>(reinterpret_cast<const char*>(sphere.data()),
+                                                      reinterpret_cast<const char*>(sphere.data() + sphere.size())));
+    std::map<std::string, ParamValue> values{{"file", path},
+                                             {"pixel_size", std::vector<double>{pixel}},
+                                             {"form", std::string("sphere")},
+                                             {"levelling", std::string("none")}};
+    TestContext context(scene);
+    const Field height = import(scene, values, &context);
+    CHECK(std::abs(context.scalars.at("form_radius") / radius - 1.0) < 1e-6);
+    CHECK((height - rough).cwiseAbs().maxCoeff() < 1e-6 * amplitude);
+    CHECK(context.scalars.at("filled_fraction") == 0.0);
+    // the plane alone leaves the sphere's sag (r^2 / 2R ~ 0.17 um at the corners)
+    values["form"] = std::string("plane");
+    TestContext plane_context(scene);
+    CHECK((import(scene, values, &plane_context) - rough).cwiseAbs().maxCoeff() > 0.1e-6);
+    CHECK(plane_context.scalars.count("form_radius") == 0);
 }
