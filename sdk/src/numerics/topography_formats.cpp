@@ -631,7 +631,8 @@ Topography read_sur(const std::string& path, const std::string& channel) {
 // --- detection and dispatch ------------------------------------------------------------------
 
 std::string detect_topography_format(const std::string& path) {
-    auto stream = open_binary(path);
+    std::ifstream stream(path, std::ios::binary);
+    if (!stream) return "";  // the reader chosen by extension reports it
     char head[32] = {};
     stream.read(head, sizeof head);
     const std::string start(head, static_cast<std::size_t>(stream.gcount()));

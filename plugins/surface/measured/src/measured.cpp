@@ -33,6 +33,9 @@ std::string format_of(const std::string& path, const std::string& requested) {
     if (!detected.empty()) return detected;
     const auto dot = path.find_last_of('.');
     const std::string extension = dot == std::string::npos ? "" : path.substr(dot + 1);
+    // an instrument extension whose content did not match: its reader names the defect
+    for (const char* instrument : {"x3p", "gsf", "datx", "sur", "gwy"})
+        if (extension == instrument) return extension;
     if (extension == "npy") return "npy";
     if (extension == "xyz") return "xyz";
     return "matrix";

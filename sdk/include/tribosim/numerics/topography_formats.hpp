@@ -36,7 +36,7 @@ struct Topography {
 
 // "x3p", "gsf", "datx", "sur", "gwy", "npy" from the first bytes of the file ("PK" with a
 // main.xml entry, "Gwyddion Simple Field", the HDF5 signature, "DIGITAL SURF"/"DSCOMPRESSED",
-// "GWYP", "\x93NUMPY"); empty if none matches (a text file). Throws InputError if unreadable.
+// "GWYP", "\x93NUMPY"); empty if none matches (a text file) or the file cannot be opened.
 std::string detect_topography_format(const std::string& path);
 
 Topography read_x3p(const std::string& path);

@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""Writes the instrument-format cases of surface_cases.json (run once; the files are shipped):
+valid and damaged X3P, GSF, .datx and .sur files for the 8 x 8 grid of surface_workflow.json
+(pixel 125 um). Layouts as in tests/sdk/topography/write_topography_files.py."""
+import io
+import struct
+import zipfile
+
+import h5py
+import numpy as np
+
+PIXEL = 1.25e-4
+heights = (np.arange(64, dtype=np.float64).reshape(8, 8) % 5) * 1e-7  # rows along y
+
+
+def x3p_xml(size_x=8, size_y=8, data_type="D"):
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<p:ISO5436_2 xmlns:p="http://www.opengps.eu/2008/ISO5436_2"><Record1><Revision>ISO5436 - 2000</Revision>
+<FeatureType>SUR</FeatureType><Axes>
+<CX><AxisType>I</AxisType><DataType>D</DataType><Increment>{PIXEL!r}</Increment><Offset>0</Offset></CX>
+<CY><AxisType>I</AxisType><DataType>D</DataType><Increment>{PIXEL!r}</Increment><Offset>0</Offset></CY>
+<CZ><AxisType>A</AxisType><DataType>{data_type}</DataType><Increment>1</Increment><Offset>0</Offset></CZ>
+</Axes></Record1><Record3><MatrixDimension><SizeX>{size_x}</SizeX><SizeY>{size_y}</SizeY><SizeZ>1</SizeZ>
+</MatrixDimension><DataLink><PointDataLink>bindata/data.bin</PointDataLink></DataLink></Record3>
+<Record4><ChecksumFile>md5checksum.hex</ChecksumFile></Record4></p:ISO5436_2>
+"""
+
+
+def x3p(name, xml, data):
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("main.xml", xml)
+        archive.writestr("bindata/data.bin", data)
+    content = buffer.getvalue()
+    with open(name, "wb") as f:
+        f.write(content)
+    return content
+
+
+valid = x3p("x3p_valid.x3p", x3p_xml(), heights.astype("<f8").tobytes())
+with open("x3p_truncated.x3p", "wb") as f:
+    f.write(valid[: len(valid) // 2])
+with open("x3p_not_zip.x3p", "wb") as f:
+    f.write(b"PK\x03\x04 this is no zip archive")
+x3p("x3p_huge.x3p", x3p_xml(100000000, 100000000), heights.astype("<f8").tobytes())
+x3p("x3p_lying.x3p", x3p_xml(9, 8), heights.astype("<f8").tobytes())
+x3p("x3p_data_type.x3p", x3p_xml(data_type="Q"), heights.astype("<f8").tobytes())
+with_nan = heights.copy()
+with_nan[2, 3] = with_nan[5, 6] = np.nan
+x3p("x3p_missing.x3p", x3p_xml(), with_nan.astype("<f8").tobytes())
+
+
+def gsf(name, z_unit="m", data=heights, x_res=8):
+    header = (f"Gwyddion Simple Field 1.0\nXRes = {x_res}\nYRes = 8\nXReal = {8 * PIXEL!r}\nYReal = {8 * PIXEL!r}\n"
+              f"XYUnits = m\nZUnits = {z_unit}\n").encode()
+    header += b"\0" * (4 - len(header) % 4)
+    content = header + data.astype("<f4").tobytes()
+    with open(name, "wb") as f:
+        f.write(content)
+    return content
+
+
+gsf("gsf_valid.gsf")
+gsf("gsf_unit.gsf", z_unit="V")
+gsf("gsf_lying.gsf", x_res=9)
+
+
+def sur(name, nx=8, ny=8, unit=b"um", signature=b"DIGITAL SURF", codes=None):
+    h = bytearray(512)
+    h[0:12] = signature
+    struct.pack_into("<hhhh", h, 12, 0, 1, 1, 2)
+    h[20:24] = b"TEST"
+    struct.pack_into("<hiiiii", h, 98, 32, 0, 4, nx, ny, (nx * ny) & 0x7FFFFFFF)
+    struct.pack_into("<fff", h, 120, PIXEL * 1e6, PIXEL * 1e6, 0.1)
+    for k in range(3):
+        h[180 + 16 * k:180 + 16 * k + len(unit)] = unit
+    if codes is None:
+        codes = (np.arange(64).reshape(8, 8) % 5).astype("<i4")
+    content = bytes(h) + codes.tobytes()
+    with open(name, "wb") as f:
+        f.write(content)
+    return content
+
+
+valid_sur = sur("sur_valid.sur")
+with open("sur_truncated.sur", "wb") as f:
+    f.write(valid_sur[:600])
+sur("sur_huge.sur", nx=1 << 20, ny=1 << 20)
+sur("sur_unit.sur", unit=b"inch")
+sur("sur_magic.sur", signature=b"DIGITAL SURX")
+
+with h5py.File("datx_valid.datx", "w") as f:
+    dt = np.dtype([("Category", "S16"), ("BaseUnit", "S16"), ("Parameters", "<f8", (4,))])
+
+    def converter(category, unit, step):
+        value = np.empty(1, dtype=dt)
+        value[0] = (category, unit, np.array([0.0, step, 0.0, 0.0]))
+        return value
+
+    surface = f.create_dataset("Measurement/Surface", data=heights * 1e9)
+    surface.attrs["X Converter"] = converter("LateralCat", "Pixels", PIXEL)
+    surface.attrs["Y Converter"] = converter("LateralCat", "Pixels", PIXEL)
+    surface.attrs["Z Converter"] = converter("HeightCat", "NanoMeters", 0.0)
+    surface.attrs["No Data"] = np.array([np.finfo(np.float64).max])
+    huge = f.create_dataset("Measurement/Huge", shape=(100000, 100000), dtype="<f8", chunks=(64, 64))
+    for key in ("X Converter", "Y Converter", "Z Converter", "No Data"):
+        huge.attrs[key] = surface.attrs[key]
+with open("datx_valid.datx", "rb") as f:
+    content = f.read()
+with open("datx_truncated.datx", "wb") as f:
+    f.write(content[: len(content) // 2])
