@@ -121,3 +121,7 @@ target_compile_definitions(topography_format_tests
                            PRIVATE TRIBOSIM_TOPOGRAPHY_FILES="${CMAKE_CURRENT_BINARY_DIR}/topography_files")
 add_test(NAME topography_formats COMMAND topography_format_tests)
 set_tests_properties(topography_formats PROPERTIES FIXTURES_REQUIRED topography_files)
+# The X3P example (workflows/examples/measured_x3p_contact.json) against numpy on the same file.
+add_test(NAME topography_x3p_example
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sdk/topography/check_x3p_example.py
+                 $<TARGET_FILE:tribosim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/topography_x3p_example)
