@@ -628,6 +628,203 @@ Topography read_sur(const std::string& path, const std::string& channel) {
     throw InputError(path, "no object '" + channel + "' (objects: " + list + ")");
 }
 
+// --- GWY (Gwyddion native container) ---------------------------------------------------------
+namespace {
+
+// A serialised GWY object: type name, then a uint32 byte count, then components, each a
+// NUL-terminated name, a type character and a value (b c: 1 byte; i: int32; q: int64; d:
+// double; s: NUL-terminated string; o: object; upper case: a uint32 count then that many).
+struct GwyComponent {
+    std::string name;
+    char type = 0;
+    std::uint64_t offset = 0;                  // of the value (arrays: of the first element)
+    std::uint64_t count = 0;                   // arrays
+    std::string text;                          // s
+    std::unique_ptr<struct GwyObject> object;  // o
+};
+struct GwyObject {
+    std::string type;
+    std::vector<GwyComponent> components;
+    const GwyComponent* find(const std::string& name) const {
+        for (const auto& component : components)
+            if (component.name == name) return &component;
+        return nullptr;
+    }
+};
+
+class GwyParser {
+public:
+    GwyParser(const std::vector<unsigned char>& bytes, const std::string& path) : bytes_(bytes), path_(path) {}
+
+    GwyObject object(std::uint64_t& at, int depth) {
+        if (depth > 16) throw InputError(at_offset(path_, at), "objects nested deeper than 16");
+        GwyObject result;
+        result.type = string(at);
+        const std::uint64_t size = u32(at);
+        if (size > bytes_.size() - at)
+            throw InputError(at_offset(path_, at - 4), "object '" + result.type + "' declares " + std::to_string(size) +
+                                                           " bytes, " + std::to_string(bytes_.size() - at) + " remain");
+        const std::uint64_t end = at + size;
+        while (at < end) {
+            GwyComponent component;
+            component.name = string(at);
+            need(at, 1);
+            component.type = static_cast<char>(bytes_[at++]);
+            const char type = component.type;
+            const auto scalar = [&](char t) -> std::uint64_t {
+                switch (t) {
+                    case 'b':
+                    case 'c': return 1;
+                    case 'i': return 4;
+                    case 'q':
+                    case 'd': return 8;
+                    default: return 0;
+                }
+            };
+            if (scalar(type) != 0) {
+                component.offset = at;
+                need(at, scalar(type));
+                at += scalar(type);
+            } else if (type == 's') {
+                component.text = string(at);
+            } else if (type == 'o') {
+                component.object = std::make_unique<GwyObject>(object(at, depth + 1));
+            } else if (scalar(static_cast<char>(type + ('a' - 'A'))) != 0) {
+                component.count = u32(at);
+                const std::uint64_t element = scalar(static_cast<char>(type + ('a' - 'A')));
+                if (component.count > (bytes_.size() - at) / element)
+                    throw InputError(at_offset(path_, at - 4), "array '" + component.name + "' of " +
+                                                                   std::to_string(component.count) +
+                                                                   " elements runs past the end of the file");
+                component.offset = at;
+                at += component.count * element;
+            } else if (type == 'S' || type == 'O') {
+                component.count = u32(at);
+                for (std::uint64_t k = 0; k < component.count; ++k) {
+                    if (type == 'S')
+                        string(at);
+                    else
+                        object(at, depth + 1);
+                }
+            } else {
+                throw InputError(at_offset(path_, at - 1),
+                                 std::string("unknown component type '") + type + "' of '" + component.name + "'");
+            }
+            if (at > end)
+                throw InputError(at_offset(path_, at), "component '" + component.name + "' overruns its object");
+            result.components.push_back(std::move(component));
+        }
+        return result;
+    }
+
+    template <typename T>
+    T value(const GwyComponent& component) const {
+        return little_endian<T>(bytes_.data() + component.offset);
+    }
+    const unsigned char* data(const GwyComponent& component) const { return bytes_.data() + component.offset; }
+
+private:
+    void need(std::uint64_t at, std::uint64_t count) const {
+        if (count > bytes_.size() || at > bytes_.size() - count)
+            throw InputError(at_offset(path_, at), "file truncated");
+    }
+    std::uint32_t u32(std::uint64_t& at) const {
+        need(at, 4);
+        const auto value = little_endian<std::uint32_t>(bytes_.data() + at);
+        at += 4;
+        return value;
+    }
+    std::string string(std::uint64_t& at) const {
+        const auto begin = bytes_.begin() + static_cast<std::ptrdiff_t>(at);
+        const auto nul = std::find(begin, bytes_.end(), '\0');
+        if (nul == bytes_.end()) throw InputError(at_offset(path_, at), "string not terminated (file truncated)");
+        std::string text(begin, nul);
+        at += text.size() + 1;
+        return text;
+    }
+
+    const std::vector<unsigned char>& bytes_;
+    const std::string& path_;
+};
+
+}  // namespace
+
+Topography read_gwy(const std::string& path, const std::string& channel) {
+    const auto size = file_size(path);
+    // a field of kMaxTopographyPoints doubles plus room for metadata
+    if (size > 8 * kMaxTopographyPoints + (std::uint64_t{64} << 20))
+        throw InputError(path, std::to_string(size) + " bytes exceed the limit of a .gwy file of " +
+                                   std::to_string(kMaxTopographyPoints) + " points");
+    auto stream = open_binary(path);
+    const auto bytes = read_bytes(stream, 0, static_cast<std::size_t>(size), path);
+    if (size < 4 || std::memcmp(bytes.data(), "GWYP", 4) != 0)
+        throw InputError(at_offset(path, 0), "does not start with GWYP (Gwyddion 2 native file)");
+    GwyParser parser(bytes, path);
+    std::uint64_t at = 4;
+    const GwyObject root = parser.object(at, 0);
+    if (root.type != "GwyContainer") throw InputError(at_offset(path, 4), "top object is not a GwyContainer");
+    // channels: components "/N/data" holding a GwyDataField; their titles "/N/data/title"
+    std::vector<std::pair<int, std::string>> found;
+    for (const auto& component : root.components) {
+        const auto& name = component.name;
+        if (name.size() < 7 || name[0] != '/' || name.compare(name.size() - 5, 5, "/data") != 0) continue;
+        const std::string number = name.substr(1, name.size() - 6);
+        if (number.empty() || number.size() > 6 || number.find_first_not_of("0123456789") != std::string::npos)
+            continue;
+        if (!component.object || component.object->type != "GwyDataField") continue;
+        const auto* title = root.find(name + "/title");
+        found.emplace_back(std::stoi(number), title != nullptr && title->type == 's' ? title->text : "");
+    }
+    if (found.empty()) throw InputError(path, "holds no data channel (/N/data)");
+    std::sort(found.begin(), found.end());
+    const std::pair<int, std::string>* selected = nullptr;
+    for (const auto& candidate : found)
+        if (channel.empty() ? &candidate == &found.front()
+                            : (channel == candidate.second || channel == std::to_string(candidate.first)))
+            selected = selected == nullptr ? &candidate : selected;
+    if (selected == nullptr) {
+        std::string list;
+        for (const auto& [number, title] : found)
+            list += (list.empty() ? "" : ", ") + std::to_string(number) + " '" + title + "'";
+        throw InputError(path, "no channel '" + channel + "' (channels: " + list + ")");
+    }
+    const std::string key = "/" + std::to_string(selected->first) + "/data";
+    const GwyObject& field = *root.find(key)->object;
+    const auto require = [&](const char* name, char type) -> const GwyComponent& {
+        const auto* component = field.find(name);
+        if (component == nullptr || component->type != type)
+            throw InputError(path + ":" + key + "/" + name, std::string("missing or not of type '") + type + "'");
+        return *component;
+    };
+    const auto x_res = parser.value<std::int32_t>(require("xres", 'i'));
+    const auto y_res = parser.value<std::int32_t>(require("yres", 'i'));
+    if (x_res <= 0 || y_res <= 0) throw InputError(path + ":" + key + "/xres", "dimensions must be positive");
+    const auto nx = static_cast<std::size_t>(x_res), ny = static_cast<std::size_t>(y_res);
+    check_points(nx, ny, path + ":" + key + "/xres");
+    const auto unit = [&](const char* name) {
+        const auto& component = require(name, 'o');
+        const auto* text = component.object->find("unitstr");
+        return length_unit_in_metres(text != nullptr && text->type == 's' ? text->text : "",
+                                     path + ":" + key + "/" + name);
+    };
+    const double xy_unit = unit("si_unit_xy"), z_unit = unit("si_unit_z");
+    const double x_real = parser.value<double>(require("xreal", 'd')) * xy_unit;
+    const double y_real = parser.value<double>(require("yreal", 'd')) * xy_unit;
+    const auto& data = require("data", 'D');
+    if (data.count != nx * ny)
+        throw InputError(path + ":" + key + "/data", std::to_string(data.count) + " values for xres x yres = " +
+                                                         std::to_string(nx) + " x " + std::to_string(ny));
+    Topography topography = empty_topography(nx, ny, x_real / nx, y_real / ny, "gwy", path + ":" + key + "/xreal");
+    topography.channel = selected->second.empty() ? std::to_string(selected->first) : selected->second;
+    for (const auto& [number, title] : found)
+        topography.channels.push_back(title.empty() ? std::to_string(number) : title);
+    const unsigned char* values = parser.data(data);
+    for (std::size_t k = 0; k < nx * ny; ++k)  // row by row, x fastest
+        store(topography, static_cast<Eigen::Index>(k % nx), static_cast<Eigen::Index>(k / nx),
+              little_endian<double>(values + 8 * k) * z_unit, path);
+    return topography;
+}
+
 // --- detection and dispatch ------------------------------------------------------------------
 
 std::string detect_topography_format(const std::string& path) {
@@ -656,14 +853,13 @@ std::string detect_topography_format(const std::string& path) {
 }
 
 Topography read_topography(const std::string& path, const std::string& format, const std::string& channel) {
-    if (format != "datx" && format != "sur" && !channel.empty())
+    if (format != "datx" && format != "sur" && format != "gwy" && !channel.empty())
         throw InputError(path, "a " + format + " file holds one channel; channel '" + channel + "' cannot be chosen");
     if (format == "x3p") return read_x3p(path);
     if (format == "gsf") return read_gsf(path);
     if (format == "datx") return read_datx(path, channel);
     if (format == "sur") return read_sur(path, channel);
-    if (format == "gwy")
-        throw InputError(path, "the native Gwyddion container (.gwy) is not read; export the channel as .gsf");
+    if (format == "gwy") return read_gwy(path, channel);
     throw InputError(path, "format '" + format + "' is not a topography format");
 }
 

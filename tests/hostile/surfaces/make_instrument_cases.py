@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes the instrument-format cases of surface_cases.json (run once; the files are shipped):
-valid and damaged X3P, GSF, .datx and .sur files for the 8 x 8 grid of surface_workflow.json
+valid and damaged X3P, GSF, .datx, .sur and .gwy files for the 8 x 8 grid of surface_workflow.json
 (pixel 125 um). Layouts as in tests/sdk/topography/write_topography_files.py."""
 import io
 import struct
@@ -29,8 +29,10 @@ def x3p_xml(size_x=8, size_y=8, data_type="D"):
 def x3p(name, xml, data):
     buffer = io.BytesIO()
     with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
-        archive.writestr("main.xml", xml)
-        archive.writestr("bindata/data.bin", data)
+        for entry, payload in (("main.xml", xml), ("bindata/data.bin", data)):
+            info = zipfile.ZipInfo(entry, date_time=(2026, 12, 17, 0, 0, 0))  # reproducible bytes
+            info.compress_type = zipfile.ZIP_DEFLATED
+            archive.writestr(info, payload)
     content = buffer.getvalue()
     with open(name, "wb") as f:
         f.write(content)
@@ -109,3 +111,32 @@ with open("datx_valid.datx", "rb") as f:
     content = f.read()
 with open("datx_truncated.datx", "wb") as f:
     f.write(content[: len(content) // 2])
+
+
+def gwy_string(text):
+    return text.encode() + b"\0"
+
+
+def gwy_object(type_name, components):
+    body = b"".join(components)
+    return gwy_string(type_name) + struct.pack("<I", len(body)) + body
+
+
+def component(name, type_char, payload):
+    return gwy_string(name) + type_char.encode() + payload
+
+
+def unit(text):
+    return gwy_object("GwySIUnit", [component("unitstr", "s", gwy_string(text))])
+
+
+field = gwy_object("GwyDataField", [
+    component("xres", "i", struct.pack("<i", 8)), component("yres", "i", struct.pack("<i", 8)),
+    component("xreal", "d", struct.pack("<d", 8 * PIXEL)), component("yreal", "d", struct.pack("<d", 8 * PIXEL)),
+    component("si_unit_xy", "o", unit("m")), component("si_unit_z", "o", unit("m")),
+    component("data", "D", struct.pack("<I", 64) + heights.astype("<f8").tobytes())])
+gwy = b"GWYP" + gwy_object("GwyContainer", [component("/0/data", "o", field)])
+with open("gwy_valid.gwy", "wb") as f:
+    f.write(gwy)
+with open("gwy_truncated.gwy", "wb") as f:
+    f.write(gwy[: len(gwy) - 200])

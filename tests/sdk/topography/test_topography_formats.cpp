@@ -97,6 +97,9 @@ TEST_CASE("files written by Python read value by value, with units, pixel and mi
         {"layers.sur", "sur", "", "layers.sur", 0},                     // 32-bit, latin-1 µm, comment + private zones
         {"layers.sur", "sur", "ROUGHNESS", "layers_roughness.sur", 0},  // 16-bit, min_point - 2
         {"layers.sur", "sur", "1", "layers_roughness.sur", 0},
+        {"container.gwy", "gwy", "", "container.gwy", 1},             // /0/data, NaN
+        {"container.gwy", "gwy", "Phase", "container_phase.gwy", 0},  // by title
+        {"container.gwy", "gwy", "3", "container_phase.gwy", 0},      // by number
     };
     for (const auto& c : cases) {
         INFO(c.file << " channel '" << c.channel << "'");
@@ -121,9 +124,7 @@ TEST_CASE("content, not the extension, decides the format", "[topography]") {
     CHECK(detect_topography_format(write_bytes("s.dat", bytes_of(file("double.x3p")))) == "x3p");
     CHECK(detect_topography_format(write_bytes("s.bin", bytes_of(file("zygo.datx")))) == "datx");
     CHECK(detect_topography_format(write_bytes("plain.txt", {'1', ' ', '2', '\n'})) == "");
-    CHECK(detect_topography_format(write_bytes("g.gwy", {'G', 'W', 'Y', 'P', 0, 0, 0, 0})) == "gwy");
-    CHECK_THAT(read_error(write_bytes("g2.gwy", {'G', 'W', 'Y', 'P', 0, 0, 0, 0}), "gwy"),
-               Catch::Contains("not read; export the channel as .gsf"));
+    CHECK(detect_topography_format(write_bytes("g.bin", bytes_of(file("container.gwy")))) == "gwy");
 }
 
 TEST_CASE("damaged files are InputErrors with the file and the key or offset", "[topography]") {
@@ -173,6 +174,31 @@ TEST_CASE("damaged files are InputErrors with the file and the key or offset", "
         bytes.resize(bytes.size() / 2);
         CHECK_THAT(read_error(write_bytes("cut.x3p", bytes), "x3p"), Contains("cut.x3p") && Contains("zip"));
         CHECK_THAT(read_error(write_bytes("nozip.x3p", {'P', 'K', 3, 4, 0}), "x3p"), Contains("nozip.x3p"));
+    }
+    SECTION("gwy") {
+        const auto good = bytes_of(file("container.gwy"));
+        auto bytes = good;
+        bytes.resize(bytes.size() - 100);
+        CHECK_THAT(read_error(write_bytes("cut.gwy", bytes), "gwy"), Contains("cut.gwy@") && Contains("remain"));
+        bytes = good;
+        poke<std::uint32_t>(bytes, 4 + 13, 0xFFFFFFF0u);  // the container's byte count
+        CHECK_THAT(read_error(write_bytes("size.gwy", bytes), "gwy"), Contains("size.gwy@17") && Contains("declares"));
+        bytes = good;
+        const std::string text(good.begin(), good.end());
+        const auto xres = text.find("xres");
+        poke<std::int32_t>(bytes, xres + 6, 1 << 30);  // xres: 2^30 x 30 points
+        CHECK_THAT(read_error(write_bytes("huge.gwy", bytes), "gwy"),
+                   Contains("huge.gwy:/0/data/xres") && Contains("exceed the limit"));
+        bytes = good;
+        const auto unit = text.find("unitstr");
+        bytes[unit + 9] = 'V';  // "m" -> "V" in si_unit_xy
+        CHECK_THAT(read_error(write_bytes("volt.gwy", bytes), "gwy"),
+                   Contains("volt.gwy:/0/data/si_unit_xy") && Contains("unknown length unit 'V'"));
+        bytes = good;
+        bytes[3] = 'O';
+        CHECK_THAT(read_error(write_bytes("old.gwy", bytes), "gwy"), Contains("old.gwy@0") && Contains("GWYP"));
+        CHECK_THAT(read_error(file("container.gwy"), "gwy", "Amplitude"),
+                   Contains("no channel 'Amplitude'") && Contains("3 'Phase'"));
     }
     SECTION("datx") {
         auto bytes = bytes_of(file("zygo.datx"));

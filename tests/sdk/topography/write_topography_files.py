@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes measured-topography files by the published layouts, independently of tribosim:
 X3P (ISO 25178-72 / ISO 5436-2) with zipfile + xml.etree, Zygo-structured .datx with h5py,
-Gwyddion .gsf and Digital Surf .sur with struct. Next to each file NAME it writes
+Gwyddion .gsf and .gwy and Digital Surf .sur with struct. Next to each file NAME it writes
 NAME.expected.npy (heights in m, shape (nx, ny) indexed (x, y), NaN where not measured) and
 NAME.pixel (dx dy in m). Usage: write_topography_files.py OUTPUT_DIR"""
 import hashlib
@@ -187,4 +187,50 @@ with open(os.path.join(out, "layers.sur"), "wb") as f:
 expect("layers.sur", codes32 * (f32(2e-5) * 1e-6) + f32(1.5) * 1e-6, f32(0.5) * 1e-6, f32(0.75) * 1e-6)
 expect("layers_roughness.sur", np.where(missing16, np.nan, codes16 * (f32(0.25) * 1e-9) + 0.0), f32(2.0) * 1e-6,
        f32(2.0) * 1e-6)
+
+
+# --- Gwyddion native .gwy: "GWYP" + a serialised GwyContainer (Gwyddion user guide, "GWY file
+# format": name NUL, uint32 size, components name NUL + type char + value, little endian) -----
+def gwy_string(text):
+    return text.encode("utf-8") + b"\0"
+
+
+def gwy_object(type_name, components):
+    body = b"".join(components)
+    return gwy_string(type_name) + struct.pack("<I", len(body)) + body
+
+
+def component(name, type_char, payload):
+    return gwy_string(name) + type_char.encode() + payload
+
+
+def data_field(values_yx, x_real, y_real, xy_unit, z_unit):
+    rows, columns = values_yx.shape
+    unit = lambda text: gwy_object("GwySIUnit", [component("unitstr", "s", gwy_string(text))])
+    return gwy_object("GwyDataField", [
+        component("xres", "i", struct.pack("<i", columns)),
+        component("yres", "i", struct.pack("<i", rows)),
+        component("xreal", "d", struct.pack("<d", x_real)),
+        component("yreal", "d", struct.pack("<d", y_real)),
+        component("si_unit_xy", "o", unit(xy_unit)),
+        component("si_unit_z", "o", unit(z_unit)),
+        component("data", "D", struct.pack("<I", values_yx.size) + values_yx.astype("<f8").tobytes()),
+    ])
+
+
+gwy_height = rng.normal(0.0, 3e-7, (ny, nx))
+gwy_height[7, 8] = np.nan
+gwy_phase = rng.normal(0.0, 1.0, (ny + 2, nx - 3))
+container = gwy_object("GwyContainer", [
+    component("/0/data/title", "s", gwy_string("Height")),
+    component("/0/data", "o", data_field(gwy_height, nx * 0.4e-6, ny * 0.45e-6, "m", "m")),
+    component("/0/data/visible", "b", b"\1"),
+    component("/3/data/title", "s", gwy_string("Phase")),
+    component("/3/data", "o", data_field(gwy_phase, (nx - 3) * 1e-6, (ny + 2) * 1e-6, "m", "m")),
+    component("/meta/flags", "I", struct.pack("<I", 3) + struct.pack("<3i", 1, 2, 3)),
+])
+with open(os.path.join(out, "container.gwy"), "wb") as f:
+    f.write(b"GWYP" + container)
+expect("container.gwy", gwy_height, nx * 0.4e-6 / nx, ny * 0.45e-6 / ny)
+expect("container_phase.gwy", gwy_phase, (nx - 3) * 1e-6 / (nx - 3), (ny + 2) * 1e-6 / (ny + 2))
 print("written to", out)

@@ -57,10 +57,13 @@ public:
             .body("body", "body whose height receives the measured surface")
             .file("file", "topography file (resolved relative to the workflow file)")
             .string("format",
-                    "file format; auto: by content (X3P, GSF, datx, SUR, npy magic bytes), else .xyz -> xyz, "
+                    "file format; auto: by content (X3P, GSF, datx, SUR, GWY, npy magic bytes), else .xyz -> xyz, "
                     "else matrix",
-                    "auto", {"auto", "matrix", "xyz", "npy", "x3p", "gsf", "datx", "sur"})
-            .string("channel", "datx: dataset under /Measurement (default Surface); sur: object index or name", "")
+                    "auto", {"auto", "matrix", "xyz", "npy", "x3p", "gsf", "datx", "sur", "gwy"})
+            .string("channel",
+                    "datx: dataset under /Measurement (default Surface); sur: object index or name; gwy: channel "
+                    "number or title",
+                    "")
             .integer("skip_lines", "header lines to skip in a text file", 0, {0.0, 1e6})
             .number("height_unit", "m", "metres per height unit of the file (um: 1e-6)", 1.0, positive)
             .number("lateral_unit", "m", "metres per coordinate unit of x-y-z columns (um: 1e-6)", 1.0, positive)
@@ -104,7 +107,7 @@ public:
         const auto& pixel = params.number_list("pixel_size");
         const std::string fill = params.string("fill");
         if (pixel.size() > 2) throw ParameterError("pixel_size", "needs one or two values");
-        if (!params.string("channel").empty() && format != "datx" && format != "sur")
+        if (!params.string("channel").empty() && format != "datx" && format != "sur" && format != "gwy")
             throw ParameterError("channel", "a " + format + " file holds one channel (" + path + ")");
         if (instrument_format(format)) {
             auto topography = numerics::read_topography(path, format, params.string("channel"));
@@ -278,5 +281,5 @@ private:
 }  // namespace
 
 TRIBOSIM_PLUGIN(MeasuredSurface, "measured", "1.1.0",
-                "measured topography (matrix, x-y-z, .npy, X3P, GSF, datx, SUR): form, missing points, levelling, "
+                "measured topography (matrix, x-y-z, .npy, X3P, GSF, datx, SUR, GWY): form, missing points, levelling, "
                 "cropping, moving-average resampling")

@@ -4,6 +4,7 @@
 //   GSF  Gwyddion Simple Field: text header + float32 little endian
 //   DATX Zygo HDF5: dataset /Measurement/<channel> with X/Y/Z Converter and No Data attributes
 //   SUR  Digital Surf: 512-byte header per object + int16/int32 little endian
+//   GWY  Gwyddion 2 native container ("GWYP"): GwyDataField channels /N/data
 // Every defect is a tribosim::InputError whose `where` is "file" or "file:key" / "file@offset"
 // (the XML element, header key or HDF5 attribute; the byte offset in a binary header). Sizes
 // are checked against kMaxTopographyPoints and the file length before anything is allocated.
@@ -46,8 +47,10 @@ Topography read_datx(const std::string& path, const std::string& channel = "");
 // `channel`: the object index (0-based, as text) or object name of a multi-layer file; empty:
 // the first object.
 Topography read_sur(const std::string& path, const std::string& channel = "");
-// Dispatches on `format` ("x3p", "gsf", "datx", "sur"); throws InputError for others, naming
-// them ("gwy": the native Gwyddion container is not read).
+// `channel`: the channel number N of /N/data or its title (/N/data/title); empty: the lowest N.
+// Heights and lengths in the units of si_unit_z / si_unit_xy (unitstr); NaN = not measured.
+Topography read_gwy(const std::string& path, const std::string& channel = "");
+// Dispatches on `format` ("x3p", "gsf", "datx", "sur", "gwy"); throws InputError for others.
 Topography read_topography(const std::string& path, const std::string& format, const std::string& channel = "");
 
 // Metres per length unit: m, mm, um / µm, nm, pm, A / Å, and the datx spellings Meters,
