@@ -825,6 +825,119 @@ Topography read_gwy(const std::string& path, const std::string& channel) {
     return topography;
 }
 
+// --- OPD (Wyko / Veeco Vision) -----------------------------------------------------------------
+
+Topography read_opd(const std::string& path, const std::string& channel) {
+    // 2 bytes, then a directory of 24-byte entries (name 16, type u16, size u32, flags u16), the
+    // first being "Directory" itself (type 1, size = 24 x entries, flags 0xffff); the data of the
+    // entries follow the directory in entry order.
+    constexpr std::size_t kEntry = 24;
+    const auto size = file_size(path);
+    auto stream = open_binary(path);
+    if (size < 2 + kEntry) throw InputError(path, "file truncated: no directory");
+    const auto first = read_bytes(stream, 2, kEntry, path);
+    const auto entry_name = [](const unsigned char* bytes) {
+        return trimmed(
+            std::string(reinterpret_cast<const char*>(bytes), strnlen(reinterpret_cast<const char*>(bytes), 16)));
+    };
+    if (entry_name(first.data()) != "Directory" || little_endian<std::uint16_t>(&first[16]) != 1 ||
+        little_endian<std::uint16_t>(&first[22]) != 0xffff)
+        throw InputError(at_offset(path, 2), "no Wyko OPD directory entry");
+    const std::uint32_t directory_size = little_endian<std::uint32_t>(&first[18]);
+    if (directory_size % kEntry != 0 || directory_size < kEntry || directory_size > size - 2)
+        throw InputError(at_offset(path, 20), "directory size " + std::to_string(directory_size) +
+                                                  " is not a multiple of 24 within the file");
+    const auto directory = read_bytes(stream, 2, directory_size, path);
+    struct Block {
+        std::string name;
+        unsigned type;
+        std::uint64_t offset, size;
+    };
+    std::vector<Block> blocks;
+    std::uint64_t offset = 2 + std::uint64_t{directory_size};
+    for (std::size_t k = 1; k < directory_size / kEntry; ++k) {
+        const unsigned char* entry = directory.data() + k * kEntry;
+        Block block{entry_name(entry), little_endian<std::uint16_t>(entry + 16), offset,
+                    little_endian<std::uint32_t>(entry + 18)};
+        if (block.size > size - offset)
+            throw InputError(at_offset(path, 2 + k * kEntry + 18),
+                             "item '" + block.name + "' of " + std::to_string(block.size) + " bytes runs past the end");
+        offset += block.size;
+        if (block.size != 0) blocks.push_back(block);
+    }
+    const auto find = [&](const std::string& name) -> const Block* {
+        for (const auto& block : blocks)
+            if (block.name == name) return &block;
+        return nullptr;
+    };
+    // a float (type 7) or, for Mult and Aspect, also a short (type 6)
+    const auto number = [&](const std::string& name, bool required, double fallback) {
+        const Block* block = find(name);
+        if (block == nullptr) {
+            if (required) throw InputError(path + ":" + name, "item missing");
+            return fallback;
+        }
+        const auto bytes =
+            read_bytes(stream, block->offset, static_cast<std::size_t>(std::min<std::uint64_t>(block->size, 8)), path);
+        if (block->type == 7 && block->size == 4) return static_cast<double>(little_endian<float>(bytes.data()));
+        if (!required && block->type == 6 && block->size == 2)
+            return static_cast<double>(little_endian<std::int16_t>(bytes.data()));
+        throw InputError(path + ":" + name, "is not a 4-byte float item");
+    };
+    static const char* heights[] = {"OPD", "SAMPLE_DATA", "RAW_DATA", "RAW DATA"};
+    std::vector<std::string> channels;
+    const Block* selected = nullptr;
+    for (const auto& block : blocks)
+        for (const char* name : heights)
+            if (block.name == name && block.type == 3) {
+                channels.push_back(block.name);
+                if (selected == nullptr && (channel.empty() || channel == block.name)) selected = &block;
+            }
+    if (selected == nullptr) {
+        std::string list;
+        for (const auto& name : channels) list += (list.empty() ? "" : ", ") + name;
+        throw InputError(path, channel.empty() ? "holds no height array (OPD, SAMPLE_DATA, RAW_DATA)"
+                                               : "no height array '" + channel + "' (arrays: " + list + ")");
+    }
+    const double pixel = number("Pixel_size", true, 0.0) * 1e-3;  // mm
+    const double mult = number("Mult", false, 1.0), aspect = number("Aspect", false, 1.0);
+    if (!(mult > 0.0)) throw InputError(path + ":Mult", "must be positive");
+    const double wavelength = number("Wavelength", true, 0.0) * 1e-9;  // nm
+    if (selected->size < 6) throw InputError(at_offset(path, selected->offset), "array header truncated");
+    const auto head = read_bytes(stream, selected->offset, 6, path);
+    const std::size_t nx = little_endian<std::uint16_t>(&head[0]), ny = little_endian<std::uint16_t>(&head[2]);
+    const unsigned element = little_endian<std::uint16_t>(&head[4]);
+    if (element != 1 && element != 2 && element != 4)
+        throw InputError(at_offset(path, selected->offset + 4),
+                         "array element size " + std::to_string(element) + " is not 1, 2 or 4");
+    check_points(nx, ny, at_offset(path, selected->offset));
+    if (6 + std::uint64_t{nx} * ny * element > selected->size)
+        throw InputError(at_offset(path, selected->offset), std::to_string(nx) + " x " + std::to_string(ny) +
+                                                                " elements exceed the item of " +
+                                                                std::to_string(selected->size) + " bytes");
+    Topography topography = empty_topography(nx, ny, pixel, aspect * pixel, "opd", path + ":Pixel_size");
+    topography.channel = selected->name;
+    topography.channels = channels;
+    const auto data = read_bytes(stream, selected->offset + 6, nx * ny * element, path);
+    const double scale = wavelength / mult;  // heights in wavelengths / Mult
+    for (std::size_t k = 0; k < nx * ny; ++k) {
+        // column by column (x outer), each from y = ny - 1 down to 0, as Gwyddion's opdfile.c
+        const auto i = static_cast<Eigen::Index>(k / ny), j = static_cast<Eigen::Index>(ny - 1 - k % ny);
+        double value = 0.0;
+        if (element == 4) {
+            const float code = little_endian<float>(data.data() + 4 * k);
+            value = code < 1e38f ? code * scale : std::numeric_limits<double>::quiet_NaN();  // 1e38: bad
+        } else if (element == 2) {
+            const std::uint16_t code = little_endian<std::uint16_t>(data.data() + 2 * k);
+            value = code < 32766 ? code * scale : std::numeric_limits<double>::quiet_NaN();  // >= 32766: bad
+        } else {
+            value = data[k] * scale;
+        }
+        store(topography, i, j, value, path);
+    }
+    return topography;
+}
+
 // --- detection and dispatch ------------------------------------------------------------------
 
 std::string detect_topography_format(const std::string& path) {
@@ -848,18 +961,23 @@ std::string detect_topography_format(const std::string& path) {
     if (starts("\x89HDF\r\n\x1a\n")) return "datx";
     if (starts("DIGITAL SURF") || starts("DSCOMPRESSED")) return "sur";
     if (starts("GWYP")) return "gwy";
+    if (starts(std::string("\x01\x00"
+                           "Directory",
+                           11)))
+        return "opd";
     if (starts("\x93NUMPY")) return "npy";
     return "";
 }
 
 Topography read_topography(const std::string& path, const std::string& format, const std::string& channel) {
-    if (format != "datx" && format != "sur" && format != "gwy" && !channel.empty())
+    if (format != "datx" && format != "sur" && format != "gwy" && format != "opd" && !channel.empty())
         throw InputError(path, "a " + format + " file holds one channel; channel '" + channel + "' cannot be chosen");
     if (format == "x3p") return read_x3p(path);
     if (format == "gsf") return read_gsf(path);
     if (format == "datx") return read_datx(path, channel);
     if (format == "sur") return read_sur(path, channel);
     if (format == "gwy") return read_gwy(path, channel);
+    if (format == "opd") return read_opd(path, channel);
     throw InputError(path, "format '" + format + "' is not a topography format");
 }
 

@@ -140,3 +140,18 @@ with open("gwy_valid.gwy", "wb") as f:
     f.write(gwy)
 with open("gwy_truncated.gwy", "wb") as f:
     f.write(gwy[: len(gwy) - 200])
+
+
+def opd_item(name, item_type, payload):
+    return (name.encode().ljust(16, b"\0") + struct.pack("<HIH", item_type, len(payload), 0), payload)
+
+
+array = struct.pack("<HHH", 8, 8, 4) + np.ascontiguousarray(heights[::-1, :].T / 632.8e-9).astype("<f4").tobytes()
+items = [opd_item("RAW_DATA", 3, array), opd_item("Wavelength", 7, struct.pack("<f", 632.8)),
+         opd_item("Pixel_size", 7, struct.pack("<f", PIXEL * 1e3))]
+directory = b"Directory".ljust(16, b"\0") + struct.pack("<HIH", 1, 24 * (len(items) + 1), 0xFFFF)
+opd = b"\x01\x00" + directory + b"".join(e for e, _ in items) + b"".join(d for _, d in items)
+with open("opd_valid.opd", "wb") as f:
+    f.write(opd)
+with open("opd_truncated.opd", "wb") as f:
+    f.write(opd[:200])

@@ -100,6 +100,8 @@ TEST_CASE("files written by Python read value by value, with units, pixel and mi
         {"container.gwy", "gwy", "", "container.gwy", 1},             // /0/data, NaN
         {"container.gwy", "gwy", "Phase", "container_phase.gwy", 0},  // by title
         {"container.gwy", "gwy", "3", "container_phase.gwy", 0},      // by number
+        {"wyko.opd", "opd", "", "wyko.opd", 2},                       // float, 1e38 bad, Mult short
+        {"wyko.opd", "opd", "RAW_DATA", "wyko.opd", 2},
     };
     for (const auto& c : cases) {
         INFO(c.file << " channel '" << c.channel << "'");
@@ -199,6 +201,27 @@ TEST_CASE("damaged files are InputErrors with the file and the key or offset", "
         CHECK_THAT(read_error(write_bytes("old.gwy", bytes), "gwy"), Contains("old.gwy@0") && Contains("GWYP"));
         CHECK_THAT(read_error(file("container.gwy"), "gwy", "Amplitude"),
                    Contains("no channel 'Amplitude'") && Contains("3 'Phase'"));
+    }
+    SECTION("opd") {
+        const auto good = bytes_of(file("wyko.opd"));
+        auto bytes = good;
+        bytes.resize(bytes.size() - 10);
+        CHECK_THAT(read_error(write_bytes("cut.opd", bytes), "opd"),
+                   Contains("cut.opd@") && Contains("runs past the end"));
+        bytes = good;
+        poke<std::uint32_t>(bytes, 2 + 18, 0xFFFFFF00u);  // directory size
+        CHECK_THAT(read_error(write_bytes("dir.opd", bytes), "opd"), Contains("dir.opd@20"));
+        bytes = good;
+        std::memcpy(bytes.data() + 2, "Catalogue", 9);
+        CHECK_THAT(read_error(write_bytes("magic.opd", bytes), "opd"),
+                   Contains("magic.opd@2") && Contains("no Wyko OPD directory"));
+        CHECK_THAT(read_error(file("wyko.opd"), "opd", "Intensity"),
+                   Contains("no height array 'Intensity'") && Contains("RAW_DATA"));
+        bytes = good;
+        const std::string text(good.begin(), good.end());
+        poke<std::uint16_t>(bytes, text.find("Wavelength") + 16, 6);  // Wavelength declared a short
+        CHECK_THAT(read_error(write_bytes("wave.opd", bytes), "opd"),
+                   Contains("wave.opd:Wavelength") && Contains("float"));
     }
     SECTION("datx") {
         auto bytes = bytes_of(file("zygo.datx"));

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes measured-topography files by the published layouts, independently of tribosim:
 X3P (ISO 25178-72 / ISO 5436-2) with zipfile + xml.etree, Zygo-structured .datx with h5py,
-Gwyddion .gsf and .gwy and Digital Surf .sur with struct. Next to each file NAME it writes
+Gwyddion .gsf and .gwy, Digital Surf .sur and Wyko .opd with struct. Next to each file NAME it writes
 NAME.expected.npy (heights in m, shape (nx, ny) indexed (x, y), NaN where not measured) and
 NAME.pixel (dx dy in m). Usage: write_topography_files.py OUTPUT_DIR"""
 import hashlib
@@ -233,4 +233,34 @@ with open(os.path.join(out, "container.gwy"), "wb") as f:
     f.write(b"GWYP" + container)
 expect("container.gwy", gwy_height, nx * 0.4e-6 / nx, ny * 0.45e-6 / ny)
 expect("container_phase.gwy", gwy_phase, (nx - 3) * 1e-6 / (nx - 3), (ny + 2) * 1e-6 / (ny + 2))
+
+
+# --- Wyko .opd: 2 bytes, a directory of 24-byte items (name 16, type u16, size u32, flags u16),
+# then the items' data in order; heights in wavelengths / Mult, columns along x, each from the
+# last row (as Gwyddion's opdfile.c reads them) ---------------------------------------------
+def opd_item(name, item_type, payload, flags=0):
+    return (name.encode().ljust(16, b"\0") + struct.pack("<HIH", item_type, len(payload), flags), payload)
+
+
+opd_codes = rng.normal(0.0, 0.3, (ny, nx)).astype(np.float32)  # wavelengths / Mult, rows along y
+opd_codes[6, 9] = opd_codes[20, 1] = np.float32(1e38)  # not measured
+opd_bad = opd_codes >= np.float32(1e38)
+# column by column (x outer), y from ny - 1 down to 0
+opd_array = struct.pack("<HHH", nx, ny, 4) + np.ascontiguousarray(opd_codes[::-1, :].T).astype("<f4").tobytes()
+opd_intensity = struct.pack("<HHH", nx, ny, 2) + np.zeros(nx * ny, dtype="<u2").tobytes()
+items = [opd_item("Title", 5, b"synthetic".ljust(20, b" ")),
+         opd_item("Intensity", 3, opd_intensity),
+         opd_item("RAW_DATA", 3, opd_array),
+         opd_item("Wavelength", 7, struct.pack("<f", 632.8)),
+         opd_item("Mult", 6, struct.pack("<h", 2)),
+         opd_item("Aspect", 7, struct.pack("<f", 1.5)),
+         opd_item("Pixel_size", 7, struct.pack("<f", 0.00164)),
+         opd_item("Empty", 7, b"")]
+directory_size = 24 * (len(items) + 1)
+directory = b"Directory".ljust(16, b"\0") + struct.pack("<HIH", 1, directory_size, 0xFFFF)
+with open(os.path.join(out, "wyko.opd"), "wb") as f:
+    f.write(b"\x01\x00" + directory + b"".join(entry for entry, _ in items) + b"".join(data for _, data in items))
+scale = f32(632.8) * 1e-9 / 2
+pixel = f32(0.00164) * 1e-3
+expect("wyko.opd", np.where(opd_bad, np.nan, opd_codes.astype(np.float64) * scale), pixel, f32(1.5) * pixel)
 print("written to", out)

@@ -34,7 +34,7 @@ std::string format_of(const std::string& path, const std::string& requested) {
     const auto dot = path.find_last_of('.');
     const std::string extension = dot == std::string::npos ? "" : path.substr(dot + 1);
     // an instrument extension whose content did not match: its reader names the defect
-    for (const char* instrument : {"x3p", "gsf", "datx", "sur", "gwy"})
+    for (const char* instrument : {"x3p", "gsf", "datx", "sur", "gwy", "opd"})
         if (extension == instrument) return extension;
     if (extension == "npy") return "npy";
     if (extension == "xyz") return "xyz";
@@ -42,7 +42,8 @@ std::string format_of(const std::string& path, const std::string& requested) {
 }
 
 bool instrument_format(const std::string& format) {
-    return format == "x3p" || format == "gsf" || format == "datx" || format == "sur" || format == "gwy";
+    return format == "x3p" || format == "gsf" || format == "datx" || format == "sur" || format == "gwy" ||
+           format == "opd";
 }
 
 bool same_length(double a, double b) {
@@ -57,12 +58,12 @@ public:
             .body("body", "body whose height receives the measured surface")
             .file("file", "topography file (resolved relative to the workflow file)")
             .string("format",
-                    "file format; auto: by content (X3P, GSF, datx, SUR, GWY, npy magic bytes), else .xyz -> xyz, "
+                    "file format; auto: by content (X3P, GSF, datx, SUR, GWY, OPD, npy magic bytes), else .xyz -> xyz, "
                     "else matrix",
-                    "auto", {"auto", "matrix", "xyz", "npy", "x3p", "gsf", "datx", "sur", "gwy"})
+                    "auto", {"auto", "matrix", "xyz", "npy", "x3p", "gsf", "datx", "sur", "gwy", "opd"})
             .string("channel",
                     "datx: dataset under /Measurement (default Surface); sur: object index or name; gwy: channel "
-                    "number or title",
+                    "number or title; opd: height array name",
                     "")
             .integer("skip_lines", "header lines to skip in a text file", 0, {0.0, 1e6})
             .number("height_unit", "m", "metres per height unit of the file (um: 1e-6)", 1.0, positive)
@@ -107,7 +108,8 @@ public:
         const auto& pixel = params.number_list("pixel_size");
         const std::string fill = params.string("fill");
         if (pixel.size() > 2) throw ParameterError("pixel_size", "needs one or two values");
-        if (!params.string("channel").empty() && format != "datx" && format != "sur" && format != "gwy")
+        if (!params.string("channel").empty() && format != "datx" && format != "sur" && format != "gwy" &&
+            format != "opd")
             throw ParameterError("channel", "a " + format + " file holds one channel (" + path + ")");
         if (instrument_format(format)) {
             auto topography = numerics::read_topography(path, format, params.string("channel"));
@@ -280,6 +282,7 @@ private:
 
 }  // namespace
 
-TRIBOSIM_PLUGIN(MeasuredSurface, "measured", "1.1.0",
-                "measured topography (matrix, x-y-z, .npy, X3P, GSF, datx, SUR, GWY): form, missing points, levelling, "
-                "cropping, moving-average resampling")
+TRIBOSIM_PLUGIN(
+    MeasuredSurface, "measured", "1.1.0",
+    "measured topography (matrix, x-y-z, .npy, X3P, GSF, datx, SUR, GWY, OPD): form, missing points, levelling, "
+    "cropping, moving-average resampling")
