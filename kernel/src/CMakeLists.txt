@@ -1,6 +1,6 @@
 # The kernel library (used by the CLI and the kernel tests) and the tribosim executable.
 add_library(tribosim_kernel STATIC
-  checker.cpp compare.cpp figures.cpp job.cpp json_util.cpp model.cpp output.cpp plugin_docs.cpp plugin_registry.cpp png.cpp runner.cpp scaffold.cpp
+  checker.cpp compare.cpp figures.cpp job.cpp json_util.cpp model.cpp output.cpp plugin_docs.cpp plugin_registry.cpp png.cpp runner.cpp scaffold.cpp surface_command.cpp
   workflow.cpp bench/bench.cpp)
 target_include_directories(tribosim_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tribosim_kernel PUBLIC tribosim::sdk tribosim::numerics nlohmann_json::nlohmann_json spdlog::spdlog

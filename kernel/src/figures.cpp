@@ -507,16 +507,17 @@ std::vector<double> contour_levels(double low, double high, bool log, int count)
 }
 
 void write_history_svg(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
-                       const std::string& y_label, const std::vector<HistoryLine>& lines, bool log_y) {
+                       const std::string& y_label, const std::vector<HistoryLine>& lines, bool log_y, bool log_x) {
     const double width = 760, height = 480, left = 90, right = 210, top = 50, bottom = 70;
     std::vector<double> all_x, all_y;
     for (const auto& line : lines)
         for (std::size_t k = 0; k < line.x.size() && k < line.y.size(); ++k)
-            if (std::isfinite(line.x[k]) && std::isfinite(line.y[k]) && (!log_y || line.y[k] > 0)) {
+            if (std::isfinite(line.x[k]) && std::isfinite(line.y[k]) && (!log_y || line.y[k] > 0) &&
+                (!log_x || line.x[k] > 0)) {
                 all_x.push_back(line.x[k]);
                 all_y.push_back(line.y[k]);
             }
-    Axis x_axis = Axis::fit(all_x, false, false), y_axis = Axis::fit(all_y, log_y, true);
+    Axis x_axis = Axis::fit(all_x, log_x, false), y_axis = Axis::fit(all_y, log_y, true);
     x_axis.pixel_low = left;
     x_axis.pixel_high = width - right;
     y_axis.pixel_low = height - bottom;
@@ -529,7 +530,9 @@ void write_history_svg(const std::filesystem::path& file, const std::string& tit
         double last_x = NAN, last_y = NAN;
         int count = 0;
         for (std::size_t k = 0; k < line.x.size() && k < line.y.size(); ++k) {
-            if (!std::isfinite(line.x[k]) || !std::isfinite(line.y[k]) || (log_y && !(line.y[k] > 0))) continue;
+            if (!std::isfinite(line.x[k]) || !std::isfinite(line.y[k]) || (log_y && !(line.y[k] > 0)) ||
+                (log_x && !(line.x[k] > 0)))
+                continue;
             last_x = x_axis.pixel(line.x[k]);
             last_y = y_axis.pixel(line.y[k]);
             points << last_x << "," << last_y << " ";

@@ -83,7 +83,8 @@ struct HistoryLine {
 // Every line overlaid, a legend with the labels; non-finite points (and non-positive ones
 // with `log_y`) are left out. Axis labels are written as given (with their unit).
 void write_history_svg(const std::filesystem::path& file, const std::string& title, const std::string& x_label,
-                       const std::string& y_label, const std::vector<HistoryLine>& lines, bool log_y);
+                       const std::string& y_label, const std::vector<HistoryLine>& lines, bool log_y,
+                       bool log_x = false);
 
 struct MapFigure {
     std::string title;

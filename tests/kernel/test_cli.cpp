@@ -4,12 +4,14 @@
 // fields/*.npy are written as docs/workflows.md says; only needed nodes run; every command
 // answers --help; `tribosim plugins` describes a plugin's schema and io. (docs/workflows.md)
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "output.hpp"
 
 using namespace tribosim::testing;
 using json = nlohmann::json;
@@ -435,6 +437,69 @@ TEST_CASE("bench map runs the mild-wear map and its transition line and reports 
           "bench thermal --size 3000000000", "bench running-in --size 3000000000", "bench sam --depth 0",
           "bench stress --size 3000000000", "bench contact --threads 0"})
         CHECK(run_tribosim(command).exit_code == 2);
+}
+
+TEST_CASE("tribosim surface: statistics, spectra and figures of a topography file") {
+    const std::string dir = fresh_directory("surface_command");
+    // a sinusoid along x, constant along y, whole periods: Sq = A / sqrt(2), all 1-D power at q = 2 pi m / L
+    const int nx = 64, ny = 32, m = 4;
+    const double amplitude = 2e-7, pixel = 1e-6;
+    tribosim::Field height(nx, ny);
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) height(i, j) = amplitude * std::sin(2.0 * M_PI * m * i / nx);
+    tribosim::kernel::write_npy(dir + "/wave.npy", height);
+    CliResult result = run_tribosim("surface " + shell_quote(dir + "/wave.npy") +
+                                    " --pixel-size 1e-6 --form none --out " + shell_quote(dir + "/wave"));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    CHECK_THAT(result.output, Catch::Contains("Sdr"));
+    std::ifstream in(dir + "/wave/statistics.json");
+    const json summary = json::parse(in);
+    CHECK(summary["statistics"]["rq"]["value"].get<double>() == Approx(amplitude / std::sqrt(2.0)).epsilon(1e-12));
+    CHECK(summary["statistics"]["rq"]["iso_25178"] == "Sq");
+    CHECK(summary["statistics"]["skewness"]["value"].get<double>() == Approx(0.0).margin(1e-9));
+    CHECK(summary["statistics"]["kurtosis"]["value"].get<double>() == Approx(1.5).epsilon(1e-9));  // of a sine
+    // Parseval on the 1-D spectrum along x, its peak at the sinusoid's wavenumber
+    std::ifstream psd(dir + "/wave/psd_x.csv");
+    std::string line;
+    std::getline(psd, line);
+    double power = 0.0, peak = 0.0, peak_q = 0.0;
+    const double dq = 2.0 * M_PI / (nx * pixel);
+    while (std::getline(psd, line)) {
+        const double q = std::stod(line.substr(0, line.find(','))), c = std::stod(line.substr(line.rfind(',') + 1));
+        power += c * dq;
+        if (c > peak) peak = c, peak_q = q;
+    }
+    CHECK(power == Approx(amplitude * amplitude / 2.0).epsilon(1e-9));
+    CHECK(peak_q == Approx(m * dq).epsilon(1e-9));
+    for (const char* figure : {"psd_radial.svg", "psd_axes.svg", "acf.svg", "height.svg"})
+        CHECK(std::filesystem::exists(dir + "/wave/figures/" + figure));
+    // an existing result is kept without --force; bad input is exit 2 naming the option or file
+    CHECK(run_tribosim("surface " + shell_quote(dir + "/wave.npy") + " --pixel-size 1e-6 --out " +
+                       shell_quote(dir + "/wave"))
+              .exit_code == 2);
+    CliResult no_pixel =
+        run_tribosim("surface " + shell_quote(dir + "/wave.npy") + " --out " + shell_quote(dir + "/x"));
+    CHECK(no_pixel.exit_code == 2);
+    CHECK_THAT(no_pixel.output, Catch::Contains("--pixel-size"));
+    CHECK(run_tribosim("surface /no/such/file.x3p").exit_code == 2);
+    CHECK(run_tribosim("surface " + shell_quote(dir + "/wave.npy") + " --pixel-size 1e-6 --form cone --out " +
+                       shell_quote(dir + "/y"))
+              .exit_code == 2);
+    // the shipped X3P ball (1.1 % missing points): refused without a fill, its radius with --form sphere
+    const std::string ball = std::string(TRIBOSIM_SOURCE_DIR) + "/workflows/examples/data/ball_10mm_rough.x3p";
+    CliResult refused = run_tribosim("surface " + shell_quote(ball) + " --out " + shell_quote(dir + "/ball0"));
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.output, Catch::Contains("not measured"));
+    REQUIRE(run_tribosim("surface " + shell_quote(ball) + " --form sphere --fill harmonic --out " +
+                         shell_quote(dir + "/ball"))
+                .exit_code == 0);
+    std::ifstream ball_in(dir + "/ball/statistics.json");
+    const json ball_summary = json::parse(ball_in);
+    CHECK(ball_summary["format"] == "x3p");
+    CHECK(ball_summary["form_radius"].get<double>() == Approx(9.6726e-3).epsilon(1e-4));  // as surface.measured
+    CHECK(ball_summary["statistics"]["rq"]["value"].get<double>() ==
+          Approx(50e-9).epsilon(0.05));  // the 50 nm roughness
 }
 
 TEST_CASE("bench stress: the shared-transform stress equals the per-component scheme") {

@@ -43,3 +43,43 @@ TEST_CASE("statistics numerics on fields with known statistics") {
             Approx(length * std::acos(std::exp(-1.0)) / (2 * std::numbers::pi)).epsilon(0.01));
     REQUIRE(std::isnan(stats.correlation_length_y));  // a constant along y never decorrelates
 }
+
+TEST_CASE("1-D power spectra and gradient statistics of a sinusoid (closed forms)") {
+    // h = A sin(2 pi m i / nx) along x, constant along y, periodic
+    const int nx = 64, ny = 12, m = 4;
+    const double amplitude = 0.3e-6, dx = 1.5e-6, dy = 2e-6;
+    Field height(nx, ny);
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) height(i, j) = amplitude * std::sin(2.0 * std::numbers::pi * m * i / nx);
+
+    const numerics::PowerSpectrum along_x = numerics::axis_power_spectrum(height, dx, dy, 0);
+    REQUIRE(along_x.wavenumber.size() == nx / 2);
+    const double dq = 2.0 * std::numbers::pi / (nx * dx);
+    CHECK(along_x.wavenumber[m - 1] == Approx(m * dq).epsilon(1e-14));
+    double power = 0.0;
+    for (double c : along_x.density) power += c * dq;
+    CHECK(power == Approx(amplitude * amplitude / 2.0).epsilon(1e-12));                        // Parseval: the variance
+    CHECK(along_x.density[m - 1] * dq == Approx(amplitude * amplitude / 2.0).epsilon(1e-12));  // all in one line
+    // every line along y is constant: no power
+    const numerics::PowerSpectrum along_y = numerics::axis_power_spectrum(height, dx, dy, 1);
+    for (double c : along_y.density) CHECK(std::abs(c) < 1e-40);
+    CHECK_THROWS(numerics::axis_power_spectrum(height, dx, dy, 2));
+
+    // central differences of the sinusoid: hx = a cos(phase) with a = A sin(k dx) / dx
+    const double k = 2.0 * std::numbers::pi * m / (nx * dx);
+    const double a = amplitude * std::sin(k * dx) / dx;
+    const numerics::GradientStatistics gradient = numerics::gradient_statistics(height, dx, dy, true);
+    CHECK(gradient.rms_gradient == Approx(a / std::sqrt(2.0)).epsilon(1e-12));
+    // Sdr = mean sqrt(1 + a^2 cos^2) - 1 = (2 / pi) sqrt(1 + a^2) E(a / sqrt(1 + a^2)) - 1
+    const double sdr =
+        2.0 / std::numbers::pi * std::sqrt(1.0 + a * a) * std::comp_ellint_2(a / std::sqrt(1.0 + a * a)) - 1.0;
+    CHECK(gradient.developed_area_ratio == Approx(sdr).epsilon(1e-9));
+    CHECK(gradient.developed_area_ratio == Approx(a * a / 4.0).epsilon(0.01));  // small slopes
+    // a non-periodic field uses the interior cells only: a plane has its exact gradient
+    Field plane(nx, ny);
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) plane(i, j) = 0.01 * i * dx + 0.02 * j * dy;
+    const numerics::GradientStatistics tilted = numerics::gradient_statistics(plane, dx, dy, false);
+    CHECK(tilted.rms_gradient == Approx(std::hypot(0.01, 0.02)).epsilon(1e-12));
+    CHECK(tilted.developed_area_ratio == Approx(std::sqrt(1.0 + 0.01 * 0.01 + 0.02 * 0.02) - 1.0).epsilon(1e-10));
+}

@@ -12,6 +12,7 @@
 #include "../plugin_docs.hpp"
 #include "../plugin_registry.hpp"
 #include "../scaffold.hpp"
+#include "../surface_command.hpp"
 #include "../version.hpp"
 #include "tribosim/kinds.hpp"
 
@@ -30,6 +31,7 @@ usage:
   tribosim plugins [--json] [NAME]                           (NAME: one plugin's schema)
   tribosim plugins --markdown NAME                           (its README parameter table)
   tribosim graph WORKFLOW.json [--set PATH=JSON ...]         (Graphviz dot on stdout)
+  tribosim surface FILE [options]                            (statistics, spectra and figures of a topography file)
   tribosim bench NAME [options] [--json]                     (NAME: list with 'tribosim bench')
   tribosim new-plugin KIND NAME [--dir DIR]                  (scaffold an out-of-tree plugin)
   tribosim --version
@@ -125,6 +127,25 @@ Plugins are searched in TRIBOSIM_PLUGIN_PATH (directories separated by ':'), the
 Runs a benchmark program; it prints one JSON object on stdout. Options are --name value or
 --name=value pairs and flags; each benchmark's options are described in docs/performance.md.
 )";
+    if (command == "surface")
+        return R"(usage: tribosim surface FILE [--format F] [--channel C] [--pixel-size D] [--height-unit U]
+                        [--fill none|harmonic|nearest|mean] [--form plane|none|sphere|cylinder-x|cylinder-y]
+                        [--out DIR] [--force]
+
+The statistics of a topography file without a workflow: Sa Sq Ssk Sku Sp Sv Sz Sdq Sdr (ISO 25178
+names next to tribosim's), rms slopes and correlation lengths, printed and written to
+DIR/statistics.json; the radially averaged and the 1-D power spectral densities (psd_*.csv) and
+the autocorrelations along x and y (acf_*.csv); figures/psd_radial.svg and psd_axes.svg (log-log),
+acf.svg, height.svg. DIR defaults to FILE's stem + "-surface"; an existing folder is replaced only
+with --force and only when tribosim wrote it.
+
+--format      auto (by content: x3p gsf datx sur gwy opd npy; else a text matrix), or one of them, matrix
+--channel     the channel of a file that holds several (datx dataset, sur object, gwy channel)
+--pixel-size  m, for npy and matrix files (the instrument formats carry theirs)
+--height-unit m per file unit of an npy or matrix file (default 1)
+--fill        missing points: refused (none, the default) or filled
+--form        removed before the statistics (default plane; sphere and cylinder report their radius)
+)";
     if (command == "new-plugin")
         return R"(usage: tribosim new-plugin KIND NAME [--dir DIR]
 
@@ -152,8 +173,12 @@ Arguments parse(int argc, char** argv) {
     Arguments args;
     if (argc < 2) throw InputError("", "no command given");
     args.command = argv[1];
-    if (args.command == "bench") {
-        for (int i = 2; i < argc; ++i) args.rest.emplace_back(argv[i]);
+    if (args.command == "bench" || args.command == "surface") {
+        for (int i = 2; i < argc; ++i) {
+            args.rest.emplace_back(argv[i]);
+            if (args.command == "surface" && (args.rest.back() == "--help" || args.rest.back() == "-h"))
+                args.help = true;
+        }
         return args;
     }
     for (int i = 2; i < argc; ++i)
@@ -161,7 +186,7 @@ Arguments parse(int argc, char** argv) {
     if (command_usage(args.command).empty())
         throw InputError(args.command, std::string("unknown command") +
                                            suggestion(args.command, {"run", "validate", "compare", "plugins", "graph",
-                                                                     "bench", "new-plugin"}));
+                                                                     "bench", "surface", "new-plugin"}));
     if (args.help) return args;
     for (int i = 2; i < argc; ++i) {
         std::string arg = argv[i];
@@ -291,6 +316,7 @@ int main(int argc, char** argv) {
             return kExitOk;
         }
         if (args.command == "bench") return run_bench(args.rest);
+        if (args.command == "surface") return surface_command(args.rest);
         if (args.command == "new-plugin") {
             if (args.positional.size() != 2) throw InputError("new-plugin", "expected KIND NAME");
             return scaffold_plugin(args.positional[0], args.positional[1], args.dir);

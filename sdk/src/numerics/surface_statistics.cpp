@@ -164,4 +164,67 @@ PowerSpectrum radial_power_spectrum(const Field& height, double dx, double dy) {
     return result;
 }
 
+PowerSpectrum axis_power_spectrum(const Field& height, double dx, double dy, int axis) {
+    if (axis != 0 && axis != 1) throw std::invalid_argument("axis_power_spectrum: axis must be 0 (x) or 1 (y)");
+    const int n = static_cast<int>(axis == 0 ? height.rows() : height.cols());
+    const int lines = static_cast<int>(axis == 0 ? height.cols() : height.rows());
+    const double d = axis == 0 ? dx : dy;
+    if (n < 2 || lines < 1 || !(d > 0.0))
+        throw std::invalid_argument("axis_power_spectrum: need 2 or more cells and d > 0");
+    const int half = n / 2 + 1;
+    double* real = fftw_alloc_real(static_cast<std::size_t>(n));
+    fftw_complex* spectrum = fftw_alloc_complex(static_cast<std::size_t>(half));
+    fftw_plan plan;
+    {
+        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+        plan = fftw_plan_dft_r2c_1d(n, real, spectrum, FFTW_ESTIMATE);
+    }
+    std::vector<double> density(static_cast<std::size_t>(half), 0.0);
+    for (int line = 0; line < lines; ++line) {
+        double mean = 0.0;
+        for (int k = 0; k < n; ++k) mean += axis == 0 ? height(k, line) : height(line, k);
+        mean /= n;
+        for (int k = 0; k < n; ++k) real[k] = (axis == 0 ? height(k, line) : height(line, k)) - mean;
+        fftw_execute(plan);
+        for (int k = 1; k < half; ++k) density[k] += spectrum[k][0] * spectrum[k][0] + spectrum[k][1] * spectrum[k][1];
+    }
+    {
+        std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+        fftw_destroy_plan(plan);
+    }
+    fftw_free(real);
+    fftw_free(spectrum);
+    PowerSpectrum result;
+    for (int k = 1; k < half; ++k) {
+        // one-sided: the negative frequency doubles every term but the Nyquist one
+        const double side = (n % 2 == 0 && k == n / 2) ? 1.0 : 2.0;
+        result.wavenumber.push_back(2.0 * std::numbers::pi * k / (n * d));
+        result.density.push_back(side * d / (2.0 * std::numbers::pi * n) * density[k] / lines);
+    }
+    return result;
+}
+
+GradientStatistics gradient_statistics(const Field& height, double dx, double dy, bool periodic) {
+    const int nx = static_cast<int>(height.rows()), ny = static_cast<int>(height.cols());
+    const int low = periodic ? 0 : 1;
+    double sum_square = 0.0, sum_area = 0.0;
+    std::size_t count = 0;
+    for (int i = low; i < nx - low; ++i)
+        for (int j = low; j < ny - low; ++j) {
+            const int ip = (i + 1) % nx, im = (i - 1 + nx) % nx, jp = (j + 1) % ny, jm = (j - 1 + ny) % ny;
+            const double hx = (height(ip, j) - height(im, j)) / (2.0 * dx);
+            const double hy = (height(i, jp) - height(i, jm)) / (2.0 * dy);
+            const double square = hx * hx + hy * hy;
+            sum_square += square;
+            // sqrt(1 + s) - 1 written so that small slopes keep their digits
+            sum_area += square / (std::sqrt(1.0 + square) + 1.0);
+            ++count;
+        }
+    GradientStatistics result;
+    if (count == 0) return result;
+    result.rms_gradient = std::sqrt(sum_square / static_cast<double>(count));
+    result.developed_area_ratio = sum_area / static_cast<double>(count);
+    return result;
+}
+
 }  // namespace tribosim::numerics

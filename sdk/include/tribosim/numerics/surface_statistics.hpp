@@ -51,4 +51,21 @@ struct PowerSpectrum {
 };
 PowerSpectrum radial_power_spectrum(const Field& height, double dx, double dy);
 
+// One-sided 1-D power spectral density along one axis (axis 0: x, 1: y), averaged over the
+// lines of the other axis, of a field periodic along that axis (no window):
+//   C1(q) = 2 d / (2 pi n) |FFT_line(h')|^2    (m^3, q = 2 pi k / (n d), k = 1 .. n/2)
+// with the Nyquist term (even n) not doubled, so that sum_k C1(q_k) dq = the variance of the
+// lines about their own mean (dq = 2 pi / (n d)).
+PowerSpectrum axis_power_spectrum(const Field& height, double dx, double dy, int axis);
+
+// Gradient statistics of ISO 25178 from central differences on the cells where both exist (all
+// cells of a periodic field, the interior of a non-periodic one):
+//   Sdq = sqrt(mean(hx^2 + hy^2))                     (root-mean-square gradient, 1)
+//   Sdr = mean(sqrt(1 + hx^2 + hy^2)) - 1             (developed interfacial area ratio, 1)
+struct GradientStatistics {
+    double rms_gradient = 0.0;          // Sdq
+    double developed_area_ratio = 0.0;  // Sdr
+};
+GradientStatistics gradient_statistics(const Field& height, double dx, double dy, bool periodic);
+
 }  // namespace tribosim::numerics
