@@ -1,6 +1,7 @@
 #pragma once
 // `tribosim bench <name> [options]`: benchmark programs. Each file in kernel/src/bench/
 // registers one benchmark with TRIBOSIM_BENCH; it prints one JSON object on stdout.
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -39,6 +40,19 @@ std::map<std::string, Entry>& registry();
 long long peak_memory_bytes();
 // Monotonic wall clock, seconds.
 double now_seconds();
+
+// Median of `repeats` timings of `work` (seconds).
+template <class Work>
+double median_seconds(int repeats, Work&& work) {
+    std::vector<double> times;
+    for (int r = 0; r < repeats; ++r) {
+        const double start = now_seconds();
+        work();
+        times.push_back(now_seconds() - start);
+    }
+    std::sort(times.begin(), times.end());
+    return times[times.size() / 2];
+}
 
 }  // namespace tribosim::bench
 

@@ -22,19 +22,8 @@ namespace {
 
 using namespace tribosim;
 using namespace tribosim::numerics;
+using tribosim::bench::median_seconds;
 using tribosim::bench::now_seconds;
-
-template <class Work>
-double median_seconds(int repeats, Work&& work) {
-    std::vector<double> times;
-    for (int r = 0; r < repeats; ++r) {
-        const double start = now_seconds();
-        work();
-        times.push_back(now_seconds() - start);
-    }
-    std::sort(times.begin(), times.end());
-    return times[times.size() / 2];
-}
 
 int bench_stress(const tribosim::bench::Options& options) {
     const long long size = options.integer("size", 160, 8, 2048);

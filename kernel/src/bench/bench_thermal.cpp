@@ -22,6 +22,7 @@ namespace {
 
 using namespace tribosim;
 using namespace tribosim::numerics;
+using tribosim::bench::median_seconds;
 using tribosim::bench::now_seconds;
 
 constexpr double kZirconiaConductivity = 2.5, kZirconiaDiffusivity = 2.5 / (6000.0 * 400.0);
@@ -35,19 +36,6 @@ Field hertz_source(const Grid& grid, double radius, double peak) {
             if (r2 < 1.0) q(i, j) = peak * std::sqrt(1.0 - r2);
         }
     return q;
-}
-
-// Median of `repeats` timings of `work`.
-template <class Work>
-double median_seconds(int repeats, Work&& work) {
-    std::vector<double> times;
-    for (int r = 0; r < repeats; ++r) {
-        const double start = now_seconds();
-        work();
-        times.push_back(now_seconds() - start);
-    }
-    std::sort(times.begin(), times.end());
-    return times[times.size() / 2];
 }
 
 // accuracy of the kernel against the quadrature tolerance (reference: tolerance 1e-13) on a
