@@ -1,11 +1,16 @@
 #include "bench.hpp"
 
+#include <sys/resource.h>
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 #include <stdexcept>
 
+#include "../job.hpp"
 #include "tribosim/errors.hpp"
 
 namespace tribosim::bench {
@@ -93,6 +98,37 @@ long long peak_memory_bytes() {
 double now_seconds() {
     using clock = std::chrono::steady_clock;
     return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
+namespace {
+double cpu_seconds_with_children() {
+    double total = 0.0;
+    for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
+        rusage usage{};
+        getrusage(who, &usage);
+        total += static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                 1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+    }
+    return total;
+}
+}  // namespace
+
+JobTiming run_job_timed(const kernel::JobOptions& job) {
+    kernel::PluginRegistry registry;
+    JobTiming timing;
+    const double wall_start = now_seconds(), cpu_start = cpu_seconds_with_children();
+    std::ostringstream run_messages;
+    std::streambuf* const stdout_buffer = std::cout.rdbuf(run_messages.rdbuf());
+    try {
+        timing.exit_code = kernel::run_job(job, registry);
+    } catch (...) {
+        std::cout.rdbuf(stdout_buffer);
+        throw;
+    }
+    std::cout.rdbuf(stdout_buffer);
+    timing.wall_seconds = now_seconds() - wall_start;
+    timing.cpu_seconds = cpu_seconds_with_children() - cpu_start;
+    return timing;
 }
 
 }  // namespace tribosim::bench

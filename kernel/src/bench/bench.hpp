@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace tribosim::kernel {
+struct JobOptions;
+}
+
 namespace tribosim::bench {
 
 // Command-line options of a benchmark: "--size 512 --threads 2 --json".
@@ -40,6 +44,16 @@ std::map<std::string, Entry>& registry();
 long long peak_memory_bytes();
 // Monotonic wall clock, seconds.
 double now_seconds();
+
+// A job run as `tribosim run` runs it, its own messages ("results: ...") kept off stdout, where
+// a benchmark prints its one JSON object; CPU time of this process and its waited children (the
+// point processes of a sweep).
+struct JobTiming {
+    int exit_code = 1;
+    double wall_seconds = 0.0;
+    double cpu_seconds = 0.0;
+};
+JobTiming run_job_timed(const kernel::JobOptions& job);
 
 // Median of `repeats` timings of `work` (seconds).
 template <class Work>

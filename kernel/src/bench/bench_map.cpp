@@ -2,11 +2,9 @@
 // workflows/examples/mild_wear_map.json: 4 loads x 6 speeds and the transition line bisected per
 // load) through the kernel as `tribosim run` does, on `--size` x `--size` cells over the same
 // 480 um domain, with `--increments` increments per point. Points run in child processes, so the
-// CPU time is this process's plus its waited children's. Reports wall and CPU time, the number of
-// map points and transition evaluations, seconds per point, the share of the map grid and of the
-// bisection, and where the points' time goes (per node, summed over the map points' summaries).
-#include <sys/resource.h>
-
+// CPU time is this process's plus its waited children's (bench::run_job_timed). Reports wall and CPU time, the number
+// of map points and transition evaluations, seconds per point, the share of the map grid and of the bisection, and
+// where the points' time goes (per node, summed over the map points' summaries).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,21 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using tribosim::kernel::json;
-
-double seconds_of(const timeval& time) {
-    return static_cast<double>(time.tv_sec) + 1e-6 * static_cast<double>(time.tv_usec);
-}
-
-// CPU time (user + system) of this process and of its children that have been waited for.
-double cpu_seconds() {
-    double total = 0.0;
-    for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
-        rusage usage{};
-        getrusage(who, &usage);
-        total += seconds_of(usage.ru_utime) + seconds_of(usage.ru_stime);
-    }
-    return total;
-}
 
 // Rows of a CSV file with a header: the number of data rows and the sum of the "seconds" column.
 struct CsvTally {
@@ -113,22 +96,9 @@ int bench_map(const tribosim::bench::Options& options) {
     if (!transition) overrides.emplace_back("sweep.map.transition=null");
     for (const std::string& text : overrides) job.overrides.push_back(parse_override(text));
 
-    tribosim::kernel::PluginRegistry registry;
-    const double wall_start = tribosim::bench::now_seconds();
-    const double cpu_start = cpu_seconds();
-    // the run's own messages ("results: ...") would break the one JSON object on stdout
-    std::ostringstream run_messages;
-    std::streambuf* const stdout_buffer = std::cout.rdbuf(run_messages.rdbuf());
-    int code = 1;
-    try {
-        code = run_job(job, registry);
-    } catch (...) {
-        std::cout.rdbuf(stdout_buffer);
-        throw;
-    }
-    std::cout.rdbuf(stdout_buffer);
-    const double wall = tribosim::bench::now_seconds() - wall_start;
-    const double cpu = cpu_seconds() - cpu_start;
+    const tribosim::bench::JobTiming timing = tribosim::bench::run_job_timed(job);
+    const int code = timing.exit_code;
+    const double wall = timing.wall_seconds, cpu = timing.cpu_seconds;
 
     const CsvTally map_points = tally(out / "sweep.csv");
     const CsvTally evaluations = tally(out / "transition" / "evaluations.csv");

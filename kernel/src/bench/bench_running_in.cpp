@@ -5,8 +5,6 @@
 // solve starts from the last pressure. Reports wall and CPU time, seconds per increment and per
 // SAM contact solve, and where the time goes (contact / friction / wear / kernel), from the run's
 // own summary.json.
-#include <sys/resource.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -23,13 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using tribosim::kernel::json;
-
-double cpu_seconds() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-           1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
 
 double number_at(const json& object, const std::string& key) {
     return object.contains(key) && object[key].is_number() ? object[key].get<double>() : 0.0;
@@ -63,22 +54,9 @@ int bench_running_in(const tribosim::bench::Options& options) {
           "parameters.steps_per_cycle=" + std::to_string(steps), std::string("outputs.fields=[]")})
         job.overrides.push_back(parse_override(text));
 
-    tribosim::kernel::PluginRegistry registry;
-    const double wall_start = tribosim::bench::now_seconds();
-    const double cpu_start = cpu_seconds();
-    // the run's own messages ("results: ...") would break the one JSON object on stdout
-    std::ostringstream run_messages;
-    std::streambuf* const stdout_buffer = std::cout.rdbuf(run_messages.rdbuf());
-    int code = 1;
-    try {
-        code = run_job(job, registry);
-    } catch (...) {
-        std::cout.rdbuf(stdout_buffer);
-        throw;
-    }
-    std::cout.rdbuf(stdout_buffer);
-    const double wall = tribosim::bench::now_seconds() - wall_start;
-    const double cpu = cpu_seconds() - cpu_start;
+    const tribosim::bench::JobTiming timing = tribosim::bench::run_job_timed(job);
+    const int code = timing.exit_code;
+    const double wall = timing.wall_seconds, cpu = timing.cpu_seconds;
 
     json summary = json::object();
     if (fs::exists(out / "summary.json")) {
