@@ -938,7 +938,87 @@ Topography read_opd(const std::string& path, const std::string& channel) {
     return topography;
 }
 
+// --- PLU (Sensofar PLu, classic binary; not the zip-based PLUx) ---------------------------------
+
+namespace {
+
+// Layout as Gwyddion's modules/file/sensofar.c reads it (little endian): date text 128 bytes @0,
+// time u32 @128, comment 256 @132; calibration block @388: yres, xres, N_tall (u32), dy_multip,
+// mppx @404, mppy @408 (float32, um per pixel), x_0, y_0, mpp_tall, z_0; measurement block @428:
+// type u32 @428 (3 = topography), ..., num_layers u8 @489, version u8 @490 (0 = 2000, 0xf0..0xff =
+// 2006..2013), ...; 500 bytes in all. Each layer: rows u32 @500, columns u32 @504, then rows x
+// columns float32 heights in um, row by row (columns along x), 1000001 where not measured.
+constexpr std::uint64_t kPluHeader = 500;
+constexpr std::uint64_t kPluHeights = kPluHeader + 8;
+constexpr float kPluNotMeasured = 1000001.0f;
+
+bool plu_version_known(unsigned char version) {
+    return version == 0 || version >= 0xf0;
+}
+
+}  // namespace
+
+Topography read_plu(const std::string& path) {
+    const auto size = file_size(path);
+    auto stream = open_binary(path);
+    if (size < kPluHeights)
+        throw InputError(path, "file truncated: " + std::to_string(size) +
+                                   " bytes, a Sensofar PLu header and the data dimensions take 508");
+    const auto header = read_bytes(stream, 0, static_cast<std::size_t>(kPluHeights), path);
+    const auto field = [&](std::uint64_t at) { return at_offset(path, at); };
+    if (!plu_version_known(header[490]))
+        throw InputError(field(490), "format version byte " + std::to_string(header[490]) +
+                                         " is neither 0 (PLu 2000) nor 240..255 (PLu 2006 and later)");
+    const std::uint32_t type = little_endian<std::uint32_t>(&header[428]);
+    if (type != 3)
+        throw InputError(field(428), "measurement type " + std::to_string(type) +
+                                         " is not a topography (3); images, profiles and thickness maps are not read");
+    if (header[489] == 0) throw InputError(field(489), "the file holds no data layer");
+    const std::size_t ny = little_endian<std::uint32_t>(&header[500]);
+    const std::size_t nx = little_endian<std::uint32_t>(&header[504]);
+    check_points(nx, ny, field(500));
+    const std::uint64_t data_bytes = std::uint64_t{nx} * ny * 4;
+    if (data_bytes > size - kPluHeights)
+        throw InputError(field(kPluHeights), "file truncated: " + std::to_string(ny) + " rows x " + std::to_string(nx) +
+                                                 " columns need " + std::to_string(data_bytes) + " bytes of heights, " +
+                                                 std::to_string(size - kPluHeights) + " present");
+    // the sign of the pixel size is ignored, as Gwyddion does; zero is an error
+    const double dx = std::abs(static_cast<double>(little_endian<float>(&header[404]))) * 1e-6;  // um
+    const double dy = std::abs(static_cast<double>(little_endian<float>(&header[408]))) * 1e-6;
+    Topography topography = empty_topography(nx, ny, dx, dy, "plu", field(404));
+    const auto data = read_bytes(stream, kPluHeights, static_cast<std::size_t>(data_bytes), path);
+    for (std::size_t k = 0; k < nx * ny; ++k) {  // row by row, the points of a row along x
+        const float code = little_endian<float>(data.data() + 4 * k);
+        store(topography, static_cast<Eigen::Index>(k % nx), static_cast<Eigen::Index>(k / nx),
+              code == kPluNotMeasured ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(code) * 1e-6,
+              path);
+    }
+    return topography;
+}
+
 // --- detection and dispatch ------------------------------------------------------------------
+
+namespace {
+
+// A Sensofar PLu file has no magic bytes: the extension .plu (any case), a known version byte and
+// data dimensions that fit the file length.
+bool plu_plausible(const std::string& path) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".plu") return false;
+    std::error_code error;
+    const auto size = std::filesystem::file_size(path, error);
+    if (error || size < kPluHeights) return false;
+    std::ifstream stream(path, std::ios::binary);
+    unsigned char header[kPluHeights];
+    if (!stream.read(reinterpret_cast<char*>(header), sizeof header)) return false;
+    const std::uint64_t ny = little_endian<std::uint32_t>(&header[500]);
+    const std::uint64_t nx = little_endian<std::uint32_t>(&header[504]);
+    return plu_version_known(header[490]) && nx > 0 && ny > 0 && nx * ny * 4 <= size - kPluHeights;
+}
+
+}  // namespace
 
 std::string detect_topography_format(const std::string& path) {
     std::ifstream stream(path, std::ios::binary);
@@ -966,7 +1046,7 @@ std::string detect_topography_format(const std::string& path) {
                            11)))
         return "opd";
     if (starts("\x93NUMPY")) return "npy";
-    return "";
+    return plu_plausible(path) ? "plu" : "";
 }
 
 Topography read_topography(const std::string& path, const std::string& format, const std::string& channel) {
@@ -978,6 +1058,7 @@ Topography read_topography(const std::string& path, const std::string& format, c
     if (format == "sur") return read_sur(path, channel);
     if (format == "gwy") return read_gwy(path, channel);
     if (format == "opd") return read_opd(path, channel);
+    if (format == "plu") return read_plu(path);
     throw InputError(path, "format '" + format + "' is not a topography format");
 }
 

@@ -1,8 +1,10 @@
-// Requirements (plugins/surface/measured/README.md, "Formats"): X3P, GSF, Zygo .datx and
-// Digital Surf .sur files written by another program (write_topography_files.py: Python
-// zipfile/xml.etree, h5py, struct, by the published layouts) are read with the same heights (m),
-// pixel sizes (m) and missing points, value by value; `auto` detection recognises each by its
-// first bytes; damaged files are InputErrors naming the file and the key or byte offset.
+// Requirements (plugins/surface/measured/README.md, "Formats"): X3P, GSF, Zygo .datx, Digital
+// Surf .sur, Gwyddion .gwy, Wyko .opd and Sensofar .plu files written by another program
+// (write_topography_files.py: Python zipfile/xml.etree, h5py, struct, by the published layouts)
+// are read with the same heights (m), pixel sizes (m) and missing points, value by value; `auto`
+// detection recognises each by its first bytes (.plu, which has none, by its extension and a
+// header that fits the file); damaged files are InputErrors naming the file and the key or byte
+// offset.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -102,6 +104,8 @@ TEST_CASE("files written by Python read value by value, with units, pixel and mi
         {"container.gwy", "gwy", "3", "container_phase.gwy", 0},      // by number
         {"wyko.opd", "opd", "", "wyko.opd", 2},                       // float, 1e38 bad, Mult short
         {"wyko.opd", "opd", "RAW_DATA", "wyko.opd", 2},
+        {"sensofar.plu", "plu", "", "sensofar.plu", 3},            // 1000001 not measured, 2011B
+        {"SENSOFAR_2000.PLU", "plu", "", "SENSOFAR_2000.PLU", 1},  // version 0, mppx < 0
     };
     for (const auto& c : cases) {
         INFO(c.file << " channel '" << c.channel << "'");
@@ -127,6 +131,13 @@ TEST_CASE("content, not the extension, decides the format", "[topography]") {
     CHECK(detect_topography_format(write_bytes("s.bin", bytes_of(file("zygo.datx")))) == "datx");
     CHECK(detect_topography_format(write_bytes("plain.txt", {'1', ' ', '2', '\n'})) == "");
     CHECK(detect_topography_format(write_bytes("g.bin", bytes_of(file("container.gwy")))) == "gwy");
+    // PLu has no magic bytes: the extension, then the header must fit the file
+    CHECK(detect_topography_format(write_bytes("p.bin", bytes_of(file("sensofar.plu")))) == "");
+    CHECK(detect_topography_format(write_bytes("copy.Plu", bytes_of(file("sensofar.plu")))) == "plu");
+    CHECK(detect_topography_format(write_bytes("text.plu", {'1', ' ', '2', '\n'})) == "");
+    auto plu = bytes_of(file("sensofar.plu"));
+    plu.resize(plu.size() - 20);  // 12 bytes short of the heights
+    CHECK(detect_topography_format(write_bytes("short.plu", plu)) == "");
 }
 
 TEST_CASE("damaged files are InputErrors with the file and the key or offset", "[topography]") {
@@ -222,6 +233,45 @@ TEST_CASE("damaged files are InputErrors with the file and the key or offset", "
         poke<std::uint16_t>(bytes, text.find("Wavelength") + 16, 6);  // Wavelength declared a short
         CHECK_THAT(read_error(write_bytes("wave.opd", bytes), "opd"),
                    Contains("wave.opd:Wavelength") && Contains("float"));
+    }
+    SECTION("plu") {
+        const auto good = bytes_of(file("sensofar.plu"));
+        auto bytes = good;
+        bytes.resize(good.size() - 20);  // the 8-byte trailer and 3 heights gone
+        CHECK_THAT(read_error(write_bytes("cut.plu", bytes), "plu"),
+                   Contains("cut.plu@508") && Contains("truncated") && Contains("4800 bytes of heights, 4788"));
+        bytes.resize(300);
+        CHECK_THAT(read_error(write_bytes("head.plu", bytes), "plu"), Contains("head.plu") && Contains("508"));
+        bytes = good;
+        poke<std::uint32_t>(bytes, 500, 31);  // rows: one more than the file holds
+        CHECK_THAT(read_error(write_bytes("lying.plu", bytes), "plu"),
+                   Contains("lying.plu@508") && Contains("31 rows x 40 columns need 4960"));
+        bytes = good;
+        poke<std::uint32_t>(bytes, 500, 1u << 20);
+        poke<std::uint32_t>(bytes, 504, 1u << 20);  // 2^40 points, refused before allocation
+        CHECK_THAT(read_error(write_bytes("huge.plu", bytes), "plu"),
+                   Contains("huge.plu@500") && Contains("exceed the limit"));
+        bytes = good;
+        poke<std::uint32_t>(bytes, 504, 0);
+        CHECK_THAT(read_error(write_bytes("zero.plu", bytes), "plu"), Contains("zero.plu@500") && Contains("is 0"));
+        bytes = good;
+        poke<std::uint32_t>(bytes, 428, 1);  // a profile
+        CHECK_THAT(read_error(write_bytes("profile.plu", bytes), "plu"),
+                   Contains("profile.plu@428") && Contains("not a topography"));
+        bytes = good;
+        bytes[490] = 7;
+        CHECK_THAT(read_error(write_bytes("version.plu", bytes), "plu"), Contains("version.plu@490"));
+        bytes = good;
+        bytes[489] = 0;
+        CHECK_THAT(read_error(write_bytes("layers.plu", bytes), "plu"),
+                   Contains("layers.plu@489") && Contains("no data layer"));
+        bytes = good;
+        poke<float>(bytes, 408, 0.0f);  // mppy
+        CHECK_THAT(read_error(write_bytes("pixel.plu", bytes), "plu"),
+                   Contains("pixel.plu@404") && Contains("not positive"));
+        bytes = good;
+        poke<float>(bytes, 508 + 4 * 7, INFINITY);
+        CHECK_THAT(read_error(write_bytes("inf.plu", bytes), "plu"), Contains("inf.plu") && Contains("infinite"));
     }
     SECTION("datx") {
         auto bytes = bytes_of(file("zygo.datx"));

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes measured-topography files by the published layouts, independently of tribosim:
 X3P (ISO 25178-72 / ISO 5436-2) with zipfile + xml.etree, Zygo-structured .datx with h5py,
-Gwyddion .gsf and .gwy, Digital Surf .sur and Wyko .opd with struct. Next to each file NAME it writes
+Gwyddion .gsf and .gwy, Digital Surf .sur, Wyko .opd and Sensofar .plu with struct. Next to each file NAME it writes
 NAME.expected.npy (heights in m, shape (nx, ny) indexed (x, y), NaN where not measured) and
 NAME.pixel (dx dy in m). Usage: write_topography_files.py OUTPUT_DIR"""
 import hashlib
@@ -263,4 +263,42 @@ with open(os.path.join(out, "wyko.opd"), "wb") as f:
 scale = f32(632.8) * 1e-9 / 2
 pixel = f32(0.00164) * 1e-3
 expect("wyko.opd", np.where(opd_bad, np.nan, opd_codes.astype(np.float64) * scale), pixel, f32(1.5) * pixel)
+# --- Sensofar .plu (classic binary PLu, as Gwyddion's sensofar.c reads it): date 128 bytes, time
+# u32, comment 256, calibration block @388 (yres, xres, N_tall u32; dy_multip, mppx, mppy, x_0,
+# y_0, mpp_tall, z_0 float32, um), measurement block @428 (type, algorithm, method, objective,
+# area, xres_area, yres_area, xres, yres, na u32; incr_z f64; range f32; n_planes, tpc_umbral_F
+# u32; restore, num_layers, version, config_hardware, num_images, reserved u8; 2 padding;
+# factor_delmacio u32) = 500 bytes; then rows u32, columns u32, float32 heights (um) row by row
+# along x, 1000001 = not measured -------------------------------------------------------------
+PLU_NOT_MEASURED = 1000001.0
+
+
+def plu_file(heights_um_yx, mppx, mppy, version, trailer=b"", measurement_type=3, layers=1):
+    rows, columns = heights_um_yx.shape
+    date = b"Wed Dec 16 00:00:00 2026".ljust(128, b"\0")  # ctime text, NUL at 24
+    comment = b"written by write_topography_files.py".ljust(256, b"\0")
+    calibration = struct.pack("<3I7f", rows, columns, 1, 1.0, mppx, mppy, 0.0, 0.0, 0.01, 0.0)
+    measurement = struct.pack("<10Idf2I6B2xI", measurement_type, 1, 0, 6, 3, columns, rows, columns, rows, 0,
+                              0.2, 100.0, 500, 0, 0, layers, version, 4, 0, 0, 1)
+    header = date + struct.pack("<I", 1797379200) + comment + calibration + measurement
+    assert len(calibration) == 40 and len(measurement) == 72 and len(header) == 500
+    return header + struct.pack("<2I", rows, columns) + heights_um_yx.astype("<f4").tobytes() + trailer
+
+
+plu_heights = rng.normal(0.0, 0.8, (ny, nx)).astype(np.float32)  # um, rows along y
+plu_heights[2, 3] = plu_heights[29, 0] = plu_heights[11, 39] = PLU_NOT_MEASURED
+plu_missing = plu_heights == np.float32(PLU_NOT_MEASURED)
+valid_heights = plu_heights[~plu_missing]
+# PLu 2011B (version 0xfc): the data minimum and maximum follow the heights
+with open(os.path.join(out, "sensofar.plu"), "wb") as f:
+    f.write(plu_file(plu_heights, 0.645, 0.69, 0xFC, struct.pack("<2f", valid_heights.min(), valid_heights.max())))
+expect("sensofar.plu", np.where(plu_missing, np.nan, plu_heights.astype(np.float64) * 1e-6), f32(0.645) * 1e-6,
+       f32(0.69) * 1e-6)
+# PLu 2000 (version 0): nothing after the heights; a negative pixel size is read as its magnitude
+plu_2000 = rng.normal(0.0, 0.05, (ny + 3, nx - 5)).astype(np.float32)
+plu_2000[0, 1] = PLU_NOT_MEASURED
+with open(os.path.join(out, "SENSOFAR_2000.PLU"), "wb") as f:
+    f.write(plu_file(plu_2000, -1.66, 1.66, 0x00))
+expect("SENSOFAR_2000.PLU", np.where(plu_2000 == np.float32(PLU_NOT_MEASURED), np.nan, plu_2000.astype(np.float64) * 1e-6),
+       f32(1.66) * 1e-6, f32(1.66) * 1e-6)
 print("written to", out)

@@ -1,7 +1,7 @@
 // surface.measured: measured topography (text matrix, x-y-z columns, .npy, or an instrument
-// file: X3P, GSF, Zygo .datx, Digital Surf .sur) scaled to SI, cropped, freed of its form,
-// missing points filled, levelled, resampled by a moving average to the grid spacing and placed
-// on the grid.
+// file: X3P, GSF, Zygo .datx, Digital Surf .sur, Gwyddion .gwy, Wyko .opd, Sensofar .plu) scaled to SI, cropped, freed
+// of its form, missing points filled, levelled, resampled by a moving average to the grid spacing and placed on the
+// grid.
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -34,7 +34,7 @@ std::string format_of(const std::string& path, const std::string& requested) {
     const auto dot = path.find_last_of('.');
     const std::string extension = dot == std::string::npos ? "" : path.substr(dot + 1);
     // an instrument extension whose content did not match: its reader names the defect
-    for (const char* instrument : {"x3p", "gsf", "datx", "sur", "gwy", "opd"})
+    for (const char* instrument : {"x3p", "gsf", "datx", "sur", "gwy", "opd", "plu"})
         if (extension == instrument) return extension;
     if (extension == "npy") return "npy";
     if (extension == "xyz") return "xyz";
@@ -43,7 +43,7 @@ std::string format_of(const std::string& path, const std::string& requested) {
 
 bool instrument_format(const std::string& format) {
     return format == "x3p" || format == "gsf" || format == "datx" || format == "sur" || format == "gwy" ||
-           format == "opd";
+           format == "opd" || format == "plu";
 }
 
 bool same_length(double a, double b) {
@@ -58,9 +58,9 @@ public:
             .body("body", "body whose height receives the measured surface")
             .file("file", "topography file (resolved relative to the workflow file)")
             .string("format",
-                    "file format; auto: by content (X3P, GSF, datx, SUR, GWY, OPD, npy magic bytes), else .xyz -> xyz, "
-                    "else matrix",
-                    "auto", {"auto", "matrix", "xyz", "npy", "x3p", "gsf", "datx", "sur", "gwy", "opd"})
+                    "file format; auto: by content (X3P, GSF, datx, SUR, GWY, OPD, npy magic bytes; .plu with a "
+                    "plausible header), else .xyz -> xyz, else matrix",
+                    "auto", {"auto", "matrix", "xyz", "npy", "x3p", "gsf", "datx", "sur", "gwy", "opd", "plu"})
             .string("channel",
                     "datx: dataset under /Measurement (default Surface); sur: object index or name; gwy: channel "
                     "number or title; opd: height array name",

@@ -6,6 +6,7 @@
 //   SUR  Digital Surf: 512-byte header per object + int16/int32 little endian
 //   GWY  Gwyddion 2 native container ("GWYP"): GwyDataField channels /N/data
 //   OPD  Wyko / Veeco Vision binary: directory of 24-byte items, height array in wavelengths
+//   PLU  Sensofar PLu (classic binary, not PLUx): 500-byte header + float32 heights in um
 // Every defect is a tribosim::InputError whose `where` is "file" or "file:key" / "file@offset"
 // (the XML element, header key or HDF5 attribute; the byte offset in a binary header). Sizes
 // are checked against kMaxTopographyPoints and the file length before anything is allocated.
@@ -30,7 +31,7 @@ struct Topography {
     MissingMask missing;                // same shape; true where the instrument gave no value
     double dx = 0.0;                    // pixel size along x, m
     double dy = 0.0;                    // pixel size along y, m
-    std::string format;                 // "x3p", "gsf", "datx", "sur", "gwy", "opd"
+    std::string format;                 // "x3p", "gsf", "datx", "sur", "gwy", "opd", "plu"
     std::string channel;                // the channel read (datx dataset, sur object name); empty if single
     std::vector<std::string> channels;  // channels the file holds
     std::size_t missing_count() const;
@@ -38,7 +39,9 @@ struct Topography {
 
 // "x3p", "gsf", "datx", "sur", "gwy", "opd", "npy" from the first bytes of the file ("PK" with a
 // main.xml entry, "Gwyddion Simple Field", the HDF5 signature, "DIGITAL SURF"/"DSCOMPRESSED",
-// "GWYP", "\x01\x00Directory", "\x93NUMPY"); empty if none matches (a text file) or the file cannot be opened.
+// "GWYP", "\x01\x00Directory", "\x93NUMPY"); "plu" (no magic bytes) for the extension .plu with a
+// known version byte and data dimensions that fit the file length; empty if none matches (a text
+// file) or the file cannot be opened.
 std::string detect_topography_format(const std::string& path);
 
 Topography read_x3p(const std::string& path);
@@ -55,7 +58,10 @@ Topography read_gwy(const std::string& path, const std::string& channel = "");
 // h = value x Wavelength (nm) / Mult; pixel Pixel_size (mm), dy = Aspect x dx; float values
 // >= 1e38 and int16 codes >= 32766 are not measured. Layout as Gwyddion's opdfile.c reads it.
 Topography read_opd(const std::string& path, const std::string& channel = "");
-// Dispatches on `format` ("x3p", "gsf", "datx", "sur", "gwy", "opd"); throws InputError for others.
+// Sensofar PLu topography (measurement type 3), the first layer: float32 heights in um, row by
+// row along x, 1000001 = not measured; pixel mppx x mppy (um). Layout as Gwyddion's sensofar.c.
+Topography read_plu(const std::string& path);
+// Dispatches on `format` ("x3p", "gsf", "datx", "sur", "gwy", "opd", "plu"); throws InputError for others.
 Topography read_topography(const std::string& path, const std::string& format, const std::string& channel = "");
 
 // Metres per length unit: m, mm, um / µm, nm, pm, A / Å, and the datx spellings Meters,
