@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Writes the instrument-format cases of surface_cases.json (run once; the files are shipped):
-valid and damaged X3P, GSF, .datx, .sur and .gwy files for the 8 x 8 grid of surface_workflow.json
+valid and damaged X3P, GSF, .datx, .sur, .gwy, .opd and .plu files for the 8 x 8 grid of surface_workflow.json
 (pixel 125 um). Layouts as in tests/sdk/topography/write_topography_files.py."""
 import io
 import struct
@@ -155,3 +155,25 @@ with open("opd_valid.opd", "wb") as f:
     f.write(opd)
 with open("opd_truncated.opd", "wb") as f:
     f.write(opd[:200])
+
+
+# Sensofar .plu (classic binary PLu): 500-byte header (date, comment, calibration @388 with mppx
+# @404 and mppy @408 in um, measurement @428 with type 3 = topography, num_layers @489, version
+# @490), rows and columns u32 @500, float32 heights in um
+def plu(rows, columns, values_um_yx):
+    calibration = struct.pack("<3I7f", rows, columns, 1, 1.0, PIXEL * 1e6, PIXEL * 1e6, 0.0, 0.0, 0.01, 0.0)
+    measurement = struct.pack("<10Idf2I6B2xI", 3, 1, 0, 6, 3, columns, rows, columns, rows, 0, 0.2, 100.0, 500, 0, 0,
+                              1, 0xFC, 4, 0, 0, 1)
+    header = b"Thu Dec 17 00:00:00 2026".ljust(128, b"\0") + struct.pack("<I", 0) + bytes(256) + calibration
+    return header + measurement + struct.pack("<2I", rows, columns) + values_um_yx.astype("<f4").tobytes()
+
+
+plu_valid = plu(8, 8, heights * 1e6)
+with open("plu_valid.plu", "wb") as f:
+    f.write(plu_valid)
+with open("plu_truncated.plu", "wb") as f:
+    f.write(plu_valid[:400])
+with open("plu_lying.plu", "wb") as f:  # 9 rows declared, 8 stored
+    f.write(plu_valid[:500] + struct.pack("<2I", 9, 8) + plu_valid[508:])
+with open("plu_huge.plu", "wb") as f:  # 2^20 x 2^20 = 2^40 points
+    f.write(plu_valid[:500] + struct.pack("<2I", 1 << 20, 1 << 20) + plu_valid[508:])
