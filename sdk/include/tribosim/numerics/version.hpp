@@ -5,7 +5,7 @@
 namespace tribosim::numerics {
 
 inline constexpr int kVersionMajor = 3;
-inline constexpr int kVersionMinor = 3;
+inline constexpr int kVersionMinor = 4;
 inline constexpr int kVersionPatch = 0;
 
 }  // namespace tribosim::numerics
