@@ -1232,7 +1232,8 @@ int run_grid_sweep(const Workflow& workflow, const fs::path& folder, int threads
 
 // Variants x a sweep (grid, map or bisection): each variant runs the whole sweep in
 // variants/<name>/; the results are combined with a `variant` column (sweep.csv, wear_map.csv,
-// transition.csv, evaluations.csv) and a bisection's diagram gets one line per variant.
+// transition.csv, evaluations.csv; a map's bisected line in transition/) and the transition
+// diagram of a bisection or of a map's line gets one line per variant.
 int run_variant_sweeps(const Workflow& workflow, const fs::path& folder, int threads, PluginRegistry& registry,
                        const std::shared_ptr<spdlog::logger>& logger) {
     const auto sets = variant_sets(workflow);
@@ -1254,12 +1255,21 @@ int run_variant_sweeps(const Workflow& workflow, const fs::path& folder, int thr
     }
     for (const char* file : {"sweep.csv", "wear_map.csv", "transition.csv", "evaluations.csv"})
         combine_variant_csv(folder, names, file);
-    if (bisection) {
+    // a map's transition line bisected in the same job: in each variant's transition/
+    const bool map_line = workflow.sweep.contains("map") && workflow.sweep["map"].contains("transition") &&
+                          workflow.sweep["map"]["transition"].is_object();
+    if (map_line) {
+        fs::create_directories(folder / "transition");
+        for (const char* file : {"transition/transition.csv", "transition/evaluations.csv"})
+            combine_variant_csv(folder, names, file);
+    }
+    if (bisection || map_line) {
+        const std::string line_file = bisection ? "transition.csv" : "transition/transition.csv";
         // one transition line per variant: over value against the bisected transition value
         std::vector<std::pair<std::string, std::vector<DiagramPoint>>> curves;
         for (const auto& name : names) {
             std::vector<DiagramPoint> points;
-            const auto lines = csv_lines(folder / "variants" / name / "transition.csv");
+            const auto lines = csv_lines(folder / "variants" / name / line_file);
             for (std::size_t i = 1; i < lines.size(); ++i) {
                 std::vector<std::string> cells;
                 std::stringstream stream(lines[i]);
@@ -1273,10 +1283,15 @@ int run_variant_sweeps(const Workflow& workflow, const fs::path& folder, int thr
             curves.emplace_back(name, std::move(points));
         }
         std::vector<std::pair<std::string, std::vector<DiagramPoint>>> references;
-        if (workflow.sweep.contains("reference_points") && workflow.sweep.contains("over") &&
-            !workflow.sweep["over"].empty()) {
-            const std::string over_key = split_path(workflow.sweep["over"].begin().key()).back();
-            const std::string value_key = split_path(workflow.sweep["bisect"]["path"].get<std::string>()).back();
+        const bool over_known = map_line || (workflow.sweep.contains("over") && !workflow.sweep["over"].empty());
+        if (workflow.sweep.contains("reference_points") && over_known) {
+            // a map's line runs over its y with its x bisected
+            const std::string over_key = split_path(map_line ? workflow.sweep["map"]["y"].get<std::string>()
+                                                             : workflow.sweep["over"].begin().key())
+                                             .back();
+            const std::string value_key = split_path(map_line ? workflow.sweep["map"]["x"].get<std::string>()
+                                                              : workflow.sweep["bisect"]["path"].get<std::string>())
+                                              .back();
             json reference_sets = workflow.sweep["reference_points"];
             if (reference_sets.is_object()) reference_sets = json::array({reference_sets});
             for (const auto& set : reference_sets) {

@@ -218,3 +218,25 @@ TEST_CASE("a NaN written by a node is blamed on that node with its increment; th
     CHECK(series.back().at("increment") == 2);
     CHECK_THAT(read_file((folders[0] / "log.txt").string()), Catch::Contains("wrote NaN"));
 }
+
+TEST_CASE("variants x a map with its transition line: one transition/transition.csv and one diagram") {
+    const fs::path out = fresh_directory("variants_map_transition") + "/run";
+    CliResult result = run_tribosim(
+        "run " + workflow("variants_map_transition.json") + " --quiet --out " + shell_quote(out.string()), kPlugins);
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    for (const char* name : {"base", "strict"})
+        CHECK(fs::exists(out / "variants" / name / "transition" / "transition.csv"));
+    const auto rows = text_rows(out / "transition" / "transition.csv");
+    REQUIRE(rows.size() == 4);  // two variants x two speeds
+    // the line is threshold x area at every speed: 150 N and 100 N, to the resolution of 2 N
+    for (const auto& row : rows) {
+        const double expected = row.at("variant") == "base" ? 150.0 : 100.0;
+        CHECK(std::abs(std::stod(row.at("transition")) - expected) <= 1.0);
+    }
+    CHECK(fs::exists(out / "transition" / "evaluations.csv"));
+    CHECK(text_rows(out / "wear_map.csv").size() == 12);  // 2 variants x 3 loads x 2 speeds
+    const std::string svg = read_file((out / "figures" / "transition.svg").string());
+    CHECK_THAT(svg, Catch::Contains(">base</text>"));
+    CHECK_THAT(svg, Catch::Contains(">strict</text>"));
+}
