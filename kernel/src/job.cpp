@@ -1386,6 +1386,100 @@ RunResult run_model_into(Model& model, const fs::path& folder, const std::shared
     return execute(model, folder, logger, false);
 }
 
+namespace {
+
+// At most 2 + ceil(log2((high - low) / resolution)) evaluations per bisection line: both ends,
+// then one halving per evaluation until the bracket is no wider than the resolution.
+int bisection_evaluations(const json& bisect) {
+    const double width = bisect["high"].get<double>() - bisect["low"].get<double>();
+    const double resolution = bisect["resolution"].get<double>();
+    int halvings = 0;
+    for (double bracket = width; bracket > resolution && halvings < 200; bracket /= 2.0) ++halvings;
+    return 2 + halvings;
+}
+
+std::string values_text(const json& list) {
+    std::string text;
+    for (const auto& value : list) text += (text.empty() ? "" : ", ") + value.dump();
+    return text;
+}
+
+// What one workflow (one variant) would evaluate; returns the most runs it can take.
+long long describe_sweep(const Workflow& workflow, std::ostream& out) {
+    const json& sweep = workflow.sweep;
+    if (!sweep.is_object() || sweep.empty()) {
+        out << "  one run (no sweep)\n";
+        return 1;
+    }
+    long long runs = 0;
+    const auto describe_bisection = [&](const json& bisect, const std::string& over, const json& values,
+                                        const char* what) {
+        const long long lines = values.is_array() ? static_cast<long long>(values.size()) : 1;
+        const int evaluations = bisection_evaluations(bisect);
+        out << "  " << what << "bisection of " << bisect["path"].get<std::string>() << " in [" << bisect["low"].dump()
+            << ", " << bisect["high"].dump() << "] to " << bisect["resolution"].dump() << " until "
+            << bisect["until"].get<std::string>();
+        if (!over.empty()) out << ", over " << over << " = " << values_text(values);
+        out << ": " << lines << (lines == 1 ? " line" : " lines") << " of at most " << evaluations
+            << " evaluations (2 when the transition lies outside the range)\n";
+        runs += lines * evaluations;
+    };
+    if (sweep.contains("bisect")) {
+        std::string over;
+        json values = json::array();
+        if (sweep.contains("over") && !sweep["over"].empty()) {
+            over = sweep["over"].begin().key();
+            values = sweep["over"].begin().value();
+        }
+        describe_bisection(sweep["bisect"], over, values, "");
+    }
+    if (sweep.contains("grid")) {
+        long long points = 1;
+        std::string axes;
+        for (const auto& [path, list] : sweep["grid"].items()) {
+            points *= static_cast<long long>(list.size());
+            out << "  grid " << path << " = " << values_text(list) << "\n";
+            axes += (axes.empty() ? "" : " x ") + std::to_string(list.size());
+        }
+        out << "  grid sweep: " << points << " points (" << axes << ")\n";
+        runs += points;
+        if (sweep.contains("map") && sweep["map"].contains("transition")) {
+            const json& map = sweep["map"];
+            if (map["transition"].is_object()) {
+                const std::string y = map["y"].get<std::string>();
+                describe_bisection(map["transition"]["bisect"], y, sweep["grid"][y], "transition line: ");
+            } else {
+                out << "  transition line: read from " << map["transition"].get<std::string>() << "\n";
+            }
+        }
+    }
+    return runs;
+}
+
+}  // namespace
+
+int dry_run_job(const JobOptions& options, PluginRegistry& registry) {
+    try {
+        auto model = check_job(options, registry);
+        const Workflow& workflow = model->workflow;
+        std::cout << options.workflow.string() << ": valid; a dry run: nothing runs, nothing is written\n";
+        long long runs = 0;
+        const auto sets = variant_sets(workflow);
+        for (const auto& [name, overrides] : sets) {
+            if (sets.size() > 1) std::cout << "variant " << name << ":\n";
+            const Workflow variant = sets.size() > 1 ? variant_workflow(workflow, overrides) : workflow;
+            runs += describe_sweep(variant, std::cout);
+        }
+        std::cout << "at most " << runs << (runs == 1 ? " run" : " runs");
+        if (sets.size() > 1) std::cout << " over " << sets.size() << " variants";
+        std::cout << "\n";
+        return kExitOk;
+    } catch (const InputError& error) {
+        print_error(error);
+        return kExitBadInput;
+    }
+}
+
 int validate_job(const JobOptions& options, PluginRegistry& registry) {
     try {
         auto model = check_job(options, registry);

@@ -43,6 +43,9 @@ RunResult run_model_into(Model& model, const std::filesystem::path& folder,
                          const std::shared_ptr<spdlog::logger>& logger);
 // `tribosim validate`: every check, nothing run. Prints what would run.
 int validate_job(const JobOptions& options, PluginRegistry& registry);
+// `tribosim run --dry-run`: every check, then the points, lines and variants a run would
+// evaluate and their number (at most, for bisections); nothing runs, nothing is written.
+int dry_run_job(const JobOptions& options, PluginRegistry& registry);
 // The checks of validate_job: the model that would run; throws InputError naming the key.
 std::unique_ptr<Model> check_job(const JobOptions& options, PluginRegistry& registry);
 

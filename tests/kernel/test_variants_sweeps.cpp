@@ -240,3 +240,28 @@ TEST_CASE("variants x a map with its transition line: one transition/transition.
     CHECK_THAT(svg, Catch::Contains(">base</text>"));
     CHECK_THAT(svg, Catch::Contains(">strict</text>"));
 }
+
+TEST_CASE("run --dry-run lists what a run would evaluate, bounds it, and writes nothing") {
+    const fs::path out = fresh_directory("dry_run") + "/run";
+    CliResult dry = run_tribosim(
+        "run " + workflow("variants_map_transition.json") + " --dry-run --out " + shell_quote(out.string()), kPlugins);
+    INFO(dry.output);
+    REQUIRE(dry.exit_code == 0);
+    // per variant: 3 x 2 grid points and 2 lines of 2 + 7 evaluations (250 N halved to 2 N)
+    CHECK_THAT(dry.output, Catch::Contains("grid sweep: 6 points (3 x 2)"));
+    CHECK_THAT(dry.output, Catch::Contains("2 lines of at most 9 evaluations"));
+    CHECK_THAT(dry.output, Catch::Contains("at most 48 runs over 2 variants"));
+    CHECK_FALSE(fs::exists(out));
+    // the bound holds for the run itself
+    REQUIRE(
+        run_tribosim("run " + workflow("variants_map_transition.json") + " --quiet --out " + shell_quote(out.string()),
+                     kPlugins)
+            .exit_code == 0);
+    const auto evaluations = text_rows(out / "transition" / "evaluations.csv");
+    CHECK(evaluations.size() <= 2 * 18);
+    CHECK(evaluations.size() >= 2 * 2 * 2);
+    // bad input is found as in a run: exit 2, nothing written
+    CHECK(
+        run_tribosim("run " + workflow("variants_map_transition.json") + " --dry-run --set parameters.nope=1", kPlugins)
+            .exit_code == 2);
+}

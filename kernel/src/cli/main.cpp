@@ -67,7 +67,9 @@ Runs a workflow and writes its run folder (summary.json, series.csv, fields/, fi
   --threads N      1 .. 256: a single run gives them to the FFTs, a sweep or variants run
                    points side by side
   --log-level L    debug, info, warn or error on the console (log.txt has everything)
-  --quiet          only warnings and errors on the console)") +
+  --quiet          only warnings and errors on the console
+  --dry-run        every check, then the sweep points, bisection lines and variants the run
+                   would evaluate and their number; nothing runs, nothing is written)") +
                kSetHelp + "\nexit codes: 0 ok, 1 other failure, 2 bad input, 3 a solver did not converge\n";
     if (command == "validate")
         return std::string(R"(usage: tribosim validate WORKFLOW.json [--set PATH=JSON ...]
@@ -165,6 +167,7 @@ struct Arguments {
     bool markdown = false;
     bool help = false;
     bool noise_floor = false;
+    bool dry_run = false;
     std::string dir;
     std::vector<std::string> rest;  // for bench
 };
@@ -215,6 +218,8 @@ Arguments parse(int argc, char** argv) {
                 throw InputError("--log-level", "must be debug, info, warn or error");
         } else if (arg == "--quiet")
             args.job.quiet = true;
+        else if (arg == "--dry-run" && args.command == "run")
+            args.dry_run = true;
         else if (arg == "--noise-floor" && args.command == "compare")
             args.noise_floor = true;
         else if (arg == "--json")
@@ -341,7 +346,8 @@ int main(int argc, char** argv) {
         if (args.command == "run" || args.command == "validate" || args.command == "graph") {
             if (args.positional.size() != 1) throw InputError(args.command, "expected one WORKFLOW.json");
             args.job.workflow = args.positional[0];
-            if (args.command == "run") return run_job(args.job, registry);
+            if (args.command == "run")
+                return args.dry_run ? dry_run_job(args.job, registry) : run_job(args.job, registry);
             if (args.command == "validate") return validate_job(args.job, registry);
             try {
                 auto model = build_model(read_workflow(args.job.workflow, args.job.overrides), registry);
