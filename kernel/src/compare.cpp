@@ -32,14 +32,6 @@ struct RunRecord {
     json workflow;       // workflow.json (resolved)
 };
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-    std::vector<std::string> cells;
-    std::stringstream stream(line);
-    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    return cells;
-}
-
 SeriesTable read_series_csv(const fs::path& file) {
     SeriesTable table;
     std::ifstream in(file);

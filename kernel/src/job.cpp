@@ -614,13 +614,7 @@ std::vector<std::pair<double, double>> read_transition_line(const Workflow& work
     std::ifstream in(file);
     if (!in)
         throw InputError(key, "cannot read '" + file.string() + "' (a transition.csv or a run folder holding one)");
-    auto split = [](const std::string& line) {
-        std::vector<std::string> cells;
-        std::stringstream stream(line);
-        for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
-        if (!line.empty() && line.back() == ',') cells.emplace_back();
-        return cells;
-    };
+    const auto split = split_csv_line;
     std::string line;
     std::getline(in, line);
     const auto header = split(line);
@@ -1271,9 +1265,7 @@ int run_variant_sweeps(const Workflow& workflow, const fs::path& folder, int thr
             std::vector<DiagramPoint> points;
             const auto lines = csv_lines(folder / "variants" / name / line_file);
             for (std::size_t i = 1; i < lines.size(); ++i) {
-                std::vector<std::string> cells;
-                std::stringstream stream(lines[i]);
-                for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+                const std::vector<std::string> cells = split_csv_line(lines[i]);
                 if (cells.size() < 2 || cells[0].empty() || cells[1].empty()) continue;
                 try {
                     points.push_back({std::stod(cells[0]), std::stod(cells[1])});

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -248,6 +249,14 @@ double evaluate_expression(const std::string& expression, const json& parameters
     double value = ExpressionParser(expression, parameters).parse();
     if (!std::isfinite(value)) throw std::invalid_argument("expression '" + expression + "' is not finite");
     return value;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
 }
 
 std::vector<std::string> split_path(const std::string& path) {

@@ -50,6 +50,9 @@ double evaluate_expression(const std::string& expression, const json& parameters
 
 // "a.b.c" -> ["a", "b", "c"]; numeric parts index arrays.
 std::vector<std::string> split_path(const std::string& path);
+// The cells of one line of the CSV files tribosim writes (no quoting); a trailing comma is a
+// last, empty cell.
+std::vector<std::string> split_csv_line(const std::string& line);
 // Pointer to the element at `path`, or nullptr.
 const json* find_path(const json& root, const std::string& path);
 // Sets `path` to `value`; parents must exist (the leaf may be new). Throws std::invalid_argument.

@@ -23,27 +23,8 @@ std::string workflow(const std::string& name) {
     return shell_quote(kWorkflows + "/" + name);
 }
 
-// Rows of a CSV file as text cells by column name (the variant column is text).
 std::vector<std::map<std::string, std::string>> text_rows(const fs::path& file) {
-    std::ifstream in(file);
-    std::vector<std::map<std::string, std::string>> rows;
-    auto split = [](const std::string& line) {
-        std::vector<std::string> cells;
-        std::stringstream stream(line);
-        for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
-        if (!line.empty() && line.back() == ',') cells.emplace_back();
-        return cells;
-    };
-    std::string line;
-    std::getline(in, line);
-    const auto header = split(line);
-    while (std::getline(in, line)) {
-        const auto cells = split(line);
-        std::map<std::string, std::string> row;
-        for (std::size_t c = 0; c < header.size() && c < cells.size(); ++c) row[header[c]] = cells[c];
-        rows.push_back(row);
-    }
-    return rows;
+    return read_csv_text_rows(file.string());
 }
 
 std::vector<fs::path> kept_failed(const fs::path& out) {

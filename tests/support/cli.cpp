@@ -75,4 +75,26 @@ std::vector<std::map<std::string, double>> read_csv_rows(const std::string& path
     return rows;
 }
 
+std::vector<std::map<std::string, std::string>> read_csv_text_rows(const std::string& path) {
+    std::istringstream in(read_file(path));
+    const auto split = [](const std::string& line) {
+        std::vector<std::string> cells;
+        std::stringstream stream(line);
+        for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+        if (!line.empty() && line.back() == ',') cells.emplace_back();
+        return cells;
+    };
+    std::string line;
+    std::getline(in, line);
+    const auto header = split(line);
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        const auto cells = split(line);
+        std::map<std::string, std::string> row;
+        for (std::size_t c = 0; c < header.size() && c < cells.size(); ++c) row[header[c]] = cells[c];
+        rows.push_back(row);
+    }
+    return rows;
+}
+
 }  // namespace tribosim::testing

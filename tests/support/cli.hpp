@@ -21,5 +21,7 @@ std::string fresh_directory(const std::string& name);
 // A numeric CSV file with a header line (series.csv, sweep tables): one map column -> value per
 // row; empty and non-numeric cells are left out.
 std::vector<std::map<std::string, double>> read_csv_rows(const std::string& path);
+// The same with every cell as text (a variant or status column), keyed by column name.
+std::vector<std::map<std::string, std::string>> read_csv_text_rows(const std::string& path);
 
 }  // namespace tribosim::testing
