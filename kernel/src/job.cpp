@@ -32,6 +32,7 @@
 #include "output.hpp"
 #include "runner.hpp"
 #include "tribosim/numerics/convolution.hpp"
+#include "tribosim/numerics/shared_tables.hpp"
 
 namespace tribosim::kernel {
 
@@ -457,6 +458,8 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
     // FFTW plans measured in the child come back as wisdom, so that later points (and the saved
     // wisdom file) do not measure them again
     const fs::path wisdom_file = working / ".point-wisdom";
+    // and so do the tables its plugins computed (numerics/shared_tables.hpp)
+    const fs::path tables_file = working / ".point-tables";
     void* mapping = ::mmap(nullptr, kActivitySize, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     char* shared = mapping == MAP_FAILED ? nullptr : static_cast<char*>(mapping);
     if (shared) std::strcpy(shared, "the kernel, before the model was built");
@@ -482,6 +485,7 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
             process_role = static_cast<int>(Role::point_child);
             for (auto& child : live_children) child = 0;
             use_activity_buffer(shared);
+            numerics::mark_shared_tables_inherited();
             PointResult result;
             try {
                 result = work(working);
@@ -492,6 +496,7 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
             bool written = false;
             try {
                 numerics::export_wisdom(wisdom_file.string());
+                numerics::export_new_shared_tables(tables_file.string());
                 std::ofstream out(result_file);
                 out << point_json(result).dump();
                 written = static_cast<bool>(out);
@@ -544,6 +549,11 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
         numerics::import_wisdom(wisdom_file.string());
     }
     fs::remove(wisdom_file, error);
+    if (fs::exists(tables_file, error)) {
+        std::lock_guard lock(process_mutex());  // as the wisdom: no store lock is held across a fork
+        numerics::import_shared_tables(tables_file.string());
+    }
+    fs::remove(tables_file, error);
     if (stopping) return point;  // the run folder is being renamed: nothing more is written
     // the outcome last (written beside and renamed), then the folder under its own name
     json record = point_json(point);

@@ -543,7 +543,8 @@ TEST_CASE("tribosim plugins --markdown NAME prints the parameter table of the sc
           "| name | type | unit | default | range | description |\n"
           "|---|---|---|---|---|---|\n"
           "| `body` | body |  | required | a scene body | body that gets the height |\n"
-          "| `height` | number | m | `0` | [-1, 1] | height added everywhere |\n");
+          "| `height` | number | m | `0` | [-1, 1] | height added everywhere |\n"
+          "| `shared_table` | string |  | `\"\"` |  | key looked up and stored in the shared tables; empty: none |\n");
     CliResult choices = run_tribosim("plugins --markdown contact.test_linear", kPlugins);
     CHECK_THAT(
         choices.output,

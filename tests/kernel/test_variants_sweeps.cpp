@@ -99,6 +99,29 @@ TEST_CASE("variants x grid sweep with a map: sweep.csv and wear_map.csv gain a v
     CHECK(map.back().at("variant") == "double");
 }
 
+TEST_CASE("a table one point's process stores is found by the points run after it") {
+    // every point runs in its own process; surface.test_constant stores its key when absent:
+    // one point at a time, only the first point computes it
+    const fs::path out = fresh_directory("shared_tables") + "/run";
+    CliResult result = run_tribosim("run " + workflow("variants_grid.json") +
+                                        " --quiet --threads 1 --set variants=null"
+                                        " --set nodes.bottom.params.shared_table=sweep-table"
+                                        " --set 'outputs.scalars=[\"wear.depth\", \"bottom.shared_table_found\"]'"
+                                        " --out " +
+                                        shell_quote(out.string()),
+                                    kPlugins);
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    const auto sweep = text_rows(out / "sweep.csv");
+    REQUIRE(sweep.size() == 4);
+    int found = 0;
+    for (const auto& row : sweep) found += std::stoi(row.at("bottom.shared_table_found"));
+    CHECK(found == 3);
+    CHECK(sweep.front().at("bottom.shared_table_found") == "0");
+    for (const auto& entry : fs::recursive_directory_iterator(out))  // the hand-over files are gone
+        CHECK(entry.path().filename() != ".point-tables");
+}
+
 TEST_CASE("validate and run check every variant before anything runs: exit 2 naming the variant and the key") {
     const std::string dir = fresh_directory("variants_checked");
     struct Case {

@@ -72,6 +72,19 @@ const KernelSpectrum& FlashTemperature::combined_spectrum(const Entry& first, co
     return combined_;
 }
 
+void FlashTemperature::use_kernel(std::shared_ptr<const MovingHeatSourceKernel> kernel) {
+    if (!kernel || !(kernel->grid() == grid_))
+        throw std::invalid_argument("FlashTemperature::use_kernel: the kernel is not of this grid");
+    for (const auto& entry : entries_)
+        if (entry->kernel->body() == kernel->body() && entry->kernel->quadrature() == kernel->quadrature()) return;
+    auto made = std::make_unique<Entry>();
+    made->kernel = std::move(kernel);
+    const MovingHeatSourceKernel& k = *made->kernel;
+    made->spectrum = convolution_.spectrum([&k](int di, int dj) { return k.coefficient(di, dj); });
+    entries_.push_front(std::move(made));
+    while (entries_.size() > capacity_) entries_.pop_back();
+}
+
 std::shared_ptr<const MovingHeatSourceKernel> FlashTemperature::kernel(const HeatedBody& body,
                                                                        const KernelQuadrature& quadrature) {
     double seconds = 0.0;

@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <queue>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "tribosim/numerics/shared_tables.hpp"
 
 namespace tribosim::numerics {
 namespace {
@@ -352,6 +355,48 @@ MovingHeatSourceKernel::MovingHeatSourceKernel(const Grid& grid, const HeatedBod
     panels_ = static_cast<int>(panels.size());
     table_ = assemble_table(panels, count_x_, count_y_);
     build_seconds_ = elapsed_since(start);
+}
+
+std::shared_ptr<const MovingHeatSourceKernel> MovingHeatSourceKernel::shared(const Grid& grid, const HeatedBody& body,
+                                                                           const KernelQuadrature& quadrature) {
+    char key[512];
+    std::snprintf(key, sizeof key,
+                  "moving heat source kernel: grid %d x %d, %.17g x %.17g m, boundary %d; body %.17g m/s, %.17g W/(m K), "
+                  "%.17g m^2/s, on %.17g s, off %.17g s; quadrature %.17g, %d panels",
+                  grid.nx, grid.ny, grid.dx, grid.dy, static_cast<int>(grid.boundary), body.speed, body.conductivity,
+                  body.diffusivity, body.heating_time, body.switch_off_time, quadrature.tolerance,
+                  quadrature.max_panels);
+    constexpr std::size_t kHeader = 8;  // first_x, count_x, count_y, two estimates, reached, panels, seconds
+    SharedTable table = find_shared_table(key);
+    if (!table) {
+        const MovingHeatSourceKernel built(grid, body, quadrature);
+        std::vector<double> values(kHeader + static_cast<std::size_t>(built.table_.size()));
+        values[0] = built.first_x_;
+        values[1] = built.count_x_;
+        values[2] = built.count_y_;
+        values[3] = built.max_error_estimate_;
+        values[4] = built.sum_error_estimate_;
+        values[5] = built.reached_tolerance_ ? 1.0 : 0.0;
+        values[6] = built.panels_;
+        values[7] = built.build_seconds_;
+        std::copy(built.table_.data(), built.table_.data() + built.table_.size(), values.begin() + kHeader);
+        table = store_shared_table(key, std::move(values));
+    }
+    const std::vector<double>& values = *table;
+    std::shared_ptr<MovingHeatSourceKernel> kernel(new MovingHeatSourceKernel());
+    kernel->grid_ = grid;
+    kernel->body_ = body;
+    kernel->quadrature_ = quadrature;
+    kernel->first_x_ = static_cast<int>(values[0]);
+    kernel->count_x_ = static_cast<int>(values[1]);
+    kernel->count_y_ = static_cast<int>(values[2]);
+    kernel->max_error_estimate_ = values[3];
+    kernel->sum_error_estimate_ = values[4];
+    kernel->reached_tolerance_ = values[5] != 0.0;
+    kernel->panels_ = static_cast<int>(values[6]);
+    kernel->build_seconds_ = values[7];
+    kernel->table_ = Eigen::Map<const Eigen::MatrixXd>(values.data() + kHeader, kernel->count_x_, kernel->count_y_);
+    return kernel;
 }
 
 double MovingHeatSourceKernel::coefficient(int di, int dj) const {

@@ -3,6 +3,7 @@
 // on the summit tables of contact.asperity, with the Paper A kernels (numerics/flash_temperature,
 // numerics/moving_heat_source). See README.md.
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -10,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "tribosim/numerics/chebyshev.hpp"
 #include "tribosim/numerics/flash_temperature.hpp"
 #include "tribosim/numerics/moving_heat_source.hpp"
+#include "tribosim/numerics/shared_tables.hpp"
 #include "tribosim/sdk.hpp"
 
 namespace {
@@ -22,6 +25,85 @@ using numerics::HeatedBody;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPi = std::numbers::pi;
+
+struct HertzWorkspace {
+    Eigen::VectorXd centres_x, centres_y;
+    Eigen::MatrixXd weights;
+};
+
+// rise (K per W) at the centre of an elliptic Hertz source q ~ sqrt(1 - (x/a_x)^2 - (y/a_y)^2),
+// as m x m uniform sub-rectangles of its bounding box weighted by the Hertz shape at their
+// centres, summed in one shared quadrature (the sub-rectangles lie on a tensor grid)
+double hertz_centre_rise(double semi_x, double semi_y, const HeatedBody& body, int m, double tolerance,
+                         HertzWorkspace& work) {
+    const int rows = (m + 1) / 2;                   // the kernel is even in y: mirror the lower half
+    const double hx = semi_x / m, hy = semi_y / m;  // half-widths of a sub-rectangle
+    work.centres_x.resize(m);
+    work.centres_y.resize(rows);
+    work.weights.resize(m, rows);
+    for (int a = 0; a < m; ++a) work.centres_x[a] = -semi_x + (2 * a + 1) * hx;
+    for (int b = 0; b < rows; ++b) work.centres_y[b] = -semi_y + (2 * b + 1) * hy;
+    double weight_sum = 0.0;
+    for (int a = 0; a < m; ++a)
+        for (int b = 0; b < rows; ++b) {
+            const double u = work.centres_x[a] / semi_x, v = work.centres_y[b] / semi_y;
+            const double q = 1.0 - u * u - v * v;
+            const double mirror = (m % 2 == 1 && b == m / 2) ? 1.0 : 2.0;
+            work.weights(a, b) = q > 0.0 ? std::sqrt(q) * mirror : 0.0;
+            weight_sum += work.weights(a, b);
+        }
+    const double rise = numerics::rectangle_grid_surface_temperature(0.0, 0.0, hx, hy, work.centres_x, work.centres_y,
+                                                                     work.weights, body, tolerance);
+    return rise / (weight_sum * 4.0 * hx * hy);  // the weights carry 1 W in all
+}
+
+// The self-heating table. For a body of conductivity K, diffusivity kappa and speed V = s U
+// under a micro contact of semi-axes a_x, a_y heated for dt = 2 a_x / U, hertz_centre_rise is
+// Phi(r, F) / (K a_x), r = a_y / a_x, F = kappa dt / a_x^2 (lengths in a_x, times in a_x^2 / kappa:
+// a body of unit K and kappa, speed 2 s / F, heated for F, under semi-axes 1 and r). ln Phi is
+// tabulated over ln r and ln F on fixed patches (an octave of r by a decade of F), each a
+// kTableNodes x kTableNodes Chebyshev interpolant of values computed on first use and kept in
+// the run's shared tables (numerics/shared_tables.hpp), so that later evaluations of a sweep
+// reuse them. A patch does not depend on which evaluation asked for it first.
+constexpr int kTableNodes = 10;
+constexpr double kTableRatioLow = 1.0 / 64.0, kTableRatioHigh = 64.0;  // r
+constexpr double kTableFourierLow = 1e-4, kTableFourierHigh = 1e4;    // F
+const double kRatioPatch = std::log(2.0), kFourierPatch = std::log(10.0);
+const int kRatioPatches = static_cast<int>(std::lround(std::log(kTableRatioHigh / kTableRatioLow) / kRatioPatch));
+const int kFourierPatches =
+    static_cast<int>(std::lround(std::log(kTableFourierHigh / kTableFourierLow) / kFourierPatch));
+
+// the patch (ratio_patch, fourier_patch) of the table of ln Phi for body speed ratio s
+std::shared_ptr<const numerics::ChebyshevInterpolant2D> self_heating_patch(double speed_ratio, int subdivisions,
+                                                                           double tolerance, int ratio_patch,
+                                                                           int fourier_patch) {
+    const double u0 = std::log(kTableRatioLow) + ratio_patch * kRatioPatch;
+    const double v0 = std::log(kTableFourierLow) + fourier_patch * kFourierPatch;
+    const double u1 = u0 + kRatioPatch, v1 = v0 + kFourierPatch;
+    char key[256];
+    std::snprintf(key, sizeof key,
+                  "thermal.multiscale hertz centre rise: s %.17g, m %d, tolerance %.17g, patch %d %d of %d x %d "
+                  "nodes",
+                  speed_ratio, subdivisions, tolerance, ratio_patch, fourier_patch, kTableNodes, kTableNodes);
+    numerics::SharedTable table = numerics::find_shared_table(key);
+    if (!table) {
+        const Eigen::VectorXd log_ratio = numerics::ChebyshevInterpolant2D::nodes(u0, u1, kTableNodes);
+        const Eigen::VectorXd log_fourier = numerics::ChebyshevInterpolant2D::nodes(v0, v1, kTableNodes);
+        std::vector<double> values(static_cast<std::size_t>(kTableNodes * kTableNodes));
+        HertzWorkspace work;
+        for (int a = 0; a < kTableNodes; ++a)
+            for (int b = 0; b < kTableNodes; ++b) {
+                const double fourier = std::exp(log_fourier[b]);
+                const HeatedBody body{
+                    .speed = 2.0 * speed_ratio / fourier, .conductivity = 1.0, .diffusivity = 1.0, .heating_time = fourier};
+                values[static_cast<std::size_t>(a + kTableNodes * b)] =
+                    std::log(hertz_centre_rise(1.0, std::exp(log_ratio[a]), body, subdivisions, tolerance, work));
+            }
+        table = numerics::store_shared_table(key, std::move(values));
+    }
+    const Eigen::Map<const Eigen::MatrixXd> values(table->data(), kTableNodes, kTableNodes);
+    return std::make_shared<const numerics::ChebyshevInterpolant2D>(values, u0, u1, v0, v1);
+}
 
 class Multiscale : public ThermalModel {
 public:
@@ -53,7 +135,11 @@ public:
                     0.0, {0.0, kInfinity})
             .number("tolerance", "1", "relative residual of the macroscopic local partition", 1e-8, {0.0, 0.1, true})
             .number("quadrature_tolerance", "1", "relative error of the micro-contact heat-source integrals", 1e-6,
-                    {0.0, 0.1, true});
+                    {0.0, 0.1, true})
+            .boolean("self_heating_table", "the Hertz self-heating from the shared dimensionless table (false: one "
+                     "quadrature per micro contact and body)", true)
+            .boolean("share_kernels", "the line-contact row kernels of the macroscopic source are kept for the "
+                     "later evaluations of a sweep (false: built in every evaluation)", true);
     }
 
     void configure(const Params& params, const Scene& scene) override {
@@ -67,6 +153,8 @@ public:
         quadrature_tolerance_ = params.number("quadrature_tolerance");
         neighbour_tolerance_ = params.number("neighbour_tolerance");
         far_tolerance_ = params.number("neighbour_far_tolerance");
+        use_table_ = params.boolean("self_heating_table");
+        share_kernels_ = params.boolean("share_kernels");
         options_.partition = numerics::HeatPartition::local;
         options_.krylov.tolerance = params.number("tolerance");
         if (loop_time_ && macro_time_ > 0.0)
@@ -88,6 +176,8 @@ public:
                                  .diffusivity = m.thermal_diffusivity(),
                                  .heating_time = macro_time_ > 0.0 ? macro_time_ : kInfinity};
             bodies_[b].bulk_temperature = body.bulk_temperature;
+            speed_ratio_[b] = body.speed / sliding_speed_;
+            patches_[b].assign(static_cast<std::size_t>(kRatioPatches * kFourierPatches), nullptr);
             names_[b] = body.name;
             if (!loop_time_ && macro_time_ == 0.0) {
                 const std::string problem = numerics::steady_state_problem(grid_, bodies_[b].heated);
@@ -143,6 +233,7 @@ public:
         const double macro_max = std::max(temperature1.maxCoeff(), temperature2.maxCoeff());
 
         collect_summits(context, friction_at, temperature1, temperature2, partition);
+        table_rises_ = direct_rises_ = 0;
         heat_summits();
         heat_neighbours();
 
@@ -176,6 +267,8 @@ public:
         context.set_scalar("max_micro_rise", micro_max);
         context.set_scalar("max_neighbour_rise", neighbour_max);
         context.set_scalar("summits_heated", n);
+        context.set_scalar("tabulated_self_heating", static_cast<double>(table_rises_));
+        context.set_scalar("direct_self_heating", static_cast<double>(direct_rises_));
         context.set_scalar("max_contact_time", longest);
         context.set_scalar("micro_peclet", peclet);
         context.set_scalar("macro_heating_time", std::isinf(heating_time) ? 0.0 : heating_time);
@@ -253,6 +346,12 @@ private:
             const Grid row{.nx = grid_.nx, .ny = 1, .dx = grid_.dx, .dy = grid_.length_y(), .boundary = grid_.boundary};
             row_solver_ = std::make_unique<numerics::FlashTemperature>(row);
         }
+        // the row kernels of the macroscopic source: the same for every evaluation of a sweep at
+        // this heating time and speed (the stationary body's at every speed), so shared by them
+        if (share_kernels_)
+            for (const FlashBody& body : bodies_)
+                row_solver_->use_kernel(numerics::MovingHeatSourceKernel::shared(row_solver_->grid(), body.heated,
+                                                                                 options_.quadrature));
         row_heat_ = macro_heat_.col(0);
         row_contact_ = macro_contact_.col(0);
         const numerics::FlashResult result = row_solver_->solve(bodies_[0], bodies_[1], row_heat_, row_contact_,
@@ -272,7 +371,7 @@ private:
             for (int b = 0; b < 2; ++b) {
                 HeatedBody body = bodies_[b].heated;
                 body.heating_time = c.contact_time;
-                rise_per_watt[b] = c.hertzian ? hertz_centre_rise(c, body) : uniform_rise(c, 0.0, 0.0, body);
+                rise_per_watt[b] = c.hertzian ? hertz_rise(c, b, body) : uniform_rise(c, 0.0, 0.0, body);
             }
             const double r1 = rise_per_watt[0], r2 = rise_per_watt[1];
             if (!(c.heat > 0.0)) {  // no friction: no micro heat
@@ -284,6 +383,28 @@ private:
             c.self[1] = (1.0 - c.share1) * c.heat * r2;
         }
     }
+
+    // the Hertz centre rise (K per W) of micro contact c on body b: from the shared table inside its
+    // range, else (and with self_heating_table false) by quadrature
+    double hertz_rise(const MicroContact& c, int b, const HeatedBody& body) {
+        const double log_ratio = std::log(c.semi_y / c.semi_x);
+        const double log_fourier = std::log(body.diffusivity * c.contact_time / (c.semi_x * c.semi_x));
+        const double u = (log_ratio - std::log(kTableRatioLow)) / kRatioPatch;
+        const double v = (log_fourier - std::log(kTableFourierLow)) / kFourierPatch;
+        if (use_table_ && u >= 0.0 && u < kRatioPatches && v >= 0.0 && v < kFourierPatches) {
+            const int ratio_patch = static_cast<int>(u), fourier_patch = static_cast<int>(v);
+            auto& patch = patches_[b][static_cast<std::size_t>(ratio_patch * kFourierPatches + fourier_patch)];
+            if (!patch)
+                patch = self_heating_patch(speed_ratio_[b], subdivisions_, table_tolerance(), ratio_patch,
+                                           fourier_patch);
+            ++table_rises_;
+            return std::exp((*patch)(log_ratio, log_fourier)) / (body.conductivity * c.semi_x);
+        }
+        ++direct_rises_;
+        return hertz_centre_rise(c.semi_x, c.semi_y, body, subdivisions_, quadrature_tolerance_, hertz_workspace_);
+    }
+    // the table's nodes are computed 100 times more accurately than a direct rise
+    double table_tolerance() const { return 0.01 * quadrature_tolerance_; }
 
     // rise (K per W) at (x, y) from the centre of a micro contact modelled as a uniform rectangle of
     // the ellipse's area and aspect, sqrt(pi) a_x by sqrt(pi) a_y (Paper B, l.1434)
@@ -316,34 +437,10 @@ private:
         return uniform_rise(s, x, y, body);
     }
 
-    // rise (K per W) at the centre of an elliptic Hertz source q ~ sqrt(1 - (x/a_x)^2 - (y/a_y)^2),
-    // as m x m uniform sub-rectangles of its bounding box weighted by the Hertz shape at their
-    // centres, summed in one shared quadrature (the sub-rectangles lie on a tensor grid)
-    double hertz_centre_rise(const MicroContact& c, const HeatedBody& body) {
-        const int m = subdivisions_;
-        const int rows = (m + 1) / 2;                       // the kernel is even in y: mirror the lower half
-        const double hx = c.semi_x / m, hy = c.semi_y / m;  // half-widths of a sub-rectangle
-        hertz_x_.resize(m);
-        hertz_y_.resize(rows);
-        hertz_weights_.resize(m, rows);
-        for (int a = 0; a < m; ++a) hertz_x_[a] = -c.semi_x + (2 * a + 1) * hx;
-        for (int b = 0; b < rows; ++b) hertz_y_[b] = -c.semi_y + (2 * b + 1) * hy;
-        double weight_sum = 0.0;
-        for (int a = 0; a < m; ++a)
-            for (int b = 0; b < rows; ++b) {
-                const double u = hertz_x_[a] / c.semi_x, v = hertz_y_[b] / c.semi_y;
-                const double q = 1.0 - u * u - v * v;
-                const double mirror = (m % 2 == 1 && b == m / 2) ? 1.0 : 2.0;
-                hertz_weights_(a, b) = q > 0.0 ? std::sqrt(q) * mirror : 0.0;
-                weight_sum += hertz_weights_(a, b);
-            }
-        const double rise = numerics::rectangle_grid_surface_temperature(0.0, 0.0, hx, hy, hertz_x_, hertz_y_,
-                                                                         hertz_weights_, body, quadrature_tolerance_);
-        return rise / (weight_sum * 4.0 * hx * hy);  // the weights carry 1 W in all
-    }
-
     // the other micro contacts as uniform rectangles heated for their own contact times (Paper B,
-    // l.1434), within the cut-off; the line-contact grid wraps along y
+    // l.1434), within the cut-off; the line-contact grid wraps along y. The pairs are found in the
+    // contact list (sorted by row i), not by scanning the cells around each target: the contacts
+    // are sparse on the grid.
     void heat_neighbours() {
         if (contacts_.size() < 2) return;
         double reach = cutoff_;
@@ -359,42 +456,47 @@ private:
         }
         const int reach_i = static_cast<int>(std::ceil(reach / grid_.dx));
         const int reach_j = static_cast<int>(std::ceil(reach / grid_.dy));
-        index_.assign(grid_.size(), -1);
-        for (std::size_t n = 0; n < contacts_.size(); ++n) index_[contacts_[n].cell] = static_cast<long>(n);
-        for (MicroContact& target : contacts_)
-            for (int di = -reach_i; di <= reach_i; ++di) {
-                const int i = target.i + di;
-                if (i < 0 || i >= grid_.nx) continue;
-                for (int dj = -reach_j; dj <= reach_j; ++dj) {
-                    if (di == 0 && dj == 0) continue;
-                    int j = target.j + dj;
-                    if (grid_.periodic_y())
-                        j = ((j % grid_.ny) + grid_.ny) % grid_.ny;
-                    else if (j < 0 || j >= grid_.ny)
-                        continue;
-                    if (2 * std::abs(dj) > grid_.ny) continue;  // the nearer image only
-                    const long source = index_[static_cast<Eigen::Index>(i) * grid_.ny + j];
-                    if (source < 0) continue;
-                    const MicroContact& s = contacts_[static_cast<std::size_t>(source)];
-                    const double x = di * grid_.dx, y = dj * grid_.dy;  // target relative to source
-                    const double distance = std::hypot(x, y);
-                    for (int b = 0; b < 2; ++b) {
-                        HeatedBody body = bodies_[b].heated;
-                        body.heating_time = s.contact_time;
-                        const double watts = b == 0 ? s.share1 * s.heat : (1.0 - s.share1) * s.heat;
-                        // a bound of the rise, the point source P / (2 pi K r) erfc(r / (2 sqrt(kappa dt))) at
-                        // the distance less the source size and its drift |V| dt; far sources are left out
-                        const double near =
-                            distance - 2.0 * std::max(s.semi_x, s.semi_y) - std::abs(body.speed) * s.contact_time;
-                        if (near > 0.0) {
-                            const double bound = std::abs(watts) / (2.0 * kPi * body.conductivity * near) *
-                                                 std::erfc(near / (2.0 * std::sqrt(body.diffusivity * s.contact_time)));
-                            if (bound < neighbour_tolerance_ * std::max(target.self[0], target.self[1])) continue;
-                        }
-                        target.neighbours[b] += watts * neighbour_rise(s, x, y, body, target);
-                    }
+        const auto by_row = [](const MicroContact& c, int row) { return c.i < row; };
+        for (MicroContact& target : contacts_) {
+            const auto first = std::lower_bound(contacts_.begin(), contacts_.end(), target.i - reach_i, by_row);
+            const auto last = std::lower_bound(first, contacts_.end(), target.i + reach_i + 1, by_row);
+            for (auto source = first; source != last; ++source) {
+                const MicroContact& s = *source;
+                if (&s == &target) continue;
+                const int di = target.i - s.i;  // the target relative to the source, in cells
+                const int raw_dj = target.j - s.j;
+                // the y offsets of the source's images within reach: the nearer image on a periodic
+                // grid, both when they are equally near (half a period)
+                int offsets_j[2], count = 0;
+                if (grid_.periodic_y()) {
+                    for (const int dj : {raw_dj - grid_.ny, raw_dj, raw_dj + grid_.ny})
+                        if (2 * std::abs(dj) <= grid_.ny && std::abs(dj) <= reach_j && count < 2)
+                            offsets_j[count++] = dj;
+                } else if (std::abs(raw_dj) <= reach_j) {
+                    offsets_j[count++] = raw_dj;
                 }
+                for (int k = 0; k < count; ++k) add_neighbour(target, s, di * grid_.dx, offsets_j[k] * grid_.dy);
             }
+        }
+    }
+
+    // the rise that source s adds at the centre of `target`, (x, y) from the centre of s
+    void add_neighbour(MicroContact& target, const MicroContact& s, double x, double y) const {
+        const double distance = std::hypot(x, y);
+        for (int b = 0; b < 2; ++b) {
+            HeatedBody body = bodies_[b].heated;
+            body.heating_time = s.contact_time;
+            const double watts = b == 0 ? s.share1 * s.heat : (1.0 - s.share1) * s.heat;
+            // a bound of the rise, the point source P / (2 pi K r) erfc(r / (2 sqrt(kappa dt))) at
+            // the distance less the source size and its drift |V| dt; far sources are left out
+            const double near = distance - 2.0 * std::max(s.semi_x, s.semi_y) - std::abs(body.speed) * s.contact_time;
+            if (near > 0.0) {
+                const double bound = std::abs(watts) / (2.0 * kPi * body.conductivity * near) *
+                                     std::erfc(near / (2.0 * std::sqrt(body.diffusivity * s.contact_time)));
+                if (bound < neighbour_tolerance_ * std::max(target.self[0], target.self[1])) continue;
+            }
+            target.neighbours[b] += watts * neighbour_rise(s, x, y, body, target);
+        }
     }
 
     numerics::FlashOptions options_;
@@ -407,10 +509,13 @@ private:
     std::string names_[2];
     std::unique_ptr<numerics::FlashTemperature> solver_, row_solver_;  // whole grid; one row (line contact)
     Field macro_heat_, macro_contact_, row_heat_, row_contact_, row_t1_, row_t2_, row_partition_;
-    std::vector<MicroContact> contacts_;
-    std::vector<long> index_;
-    Eigen::VectorXd hertz_x_, hertz_y_;  // work space of hertz_centre_rise
-    Eigen::MatrixXd hertz_weights_;
+    std::vector<MicroContact> contacts_;  // sorted by row i (collect_summits)
+    HertzWorkspace hertz_workspace_;
+    bool use_table_ = true, share_kernels_ = true;
+    // the patches of the shared self-heating table this instance has used, per body
+    std::vector<std::shared_ptr<const numerics::ChebyshevInterpolant2D>> patches_[2];
+    double speed_ratio_[2] = {0, 0};  // V_b / U
+    long table_rises_ = 0, direct_rises_ = 0;
 };
 
 }  // namespace

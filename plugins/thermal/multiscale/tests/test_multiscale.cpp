@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "tribosim/numerics/moving_heat_source.hpp"
 #include "tribosim/testing.hpp"
 
 using namespace tribosim;
@@ -131,6 +132,45 @@ TEST_CASE("a distant micro contact adds the point-source rise", "[thermal.multis
     CHECK(cut.scalar("max_neighbour_rise") == 0.0);
 }
 
+TEST_CASE("a neighbour's heat is carried downstream by the moving body", "[thermal.multiscale]") {
+    // two equal plastic summits 6 um apart along x on a disk at 5 m/s (micro Peclet ~ 0.1), the
+    // pin stationary: by symmetry both have the same self-heating and partition f, and only the
+    // disk's neighbour rise differs, by (1 - f) P [G(+d) - G(-d)], G the rise per watt of the
+    // source rectangle on the disk at the target's centre; heat released upstream reaches the
+    // downstream summit
+    Scene scene = make_scene(48, 48, 1e-6, Boundary::non_periodic, steel(), steel());
+    scene.bodies[0].speed = 0.0;
+    scene.bodies[1].speed = 5.0;
+    scene.bodies[0].bulk_temperature = scene.bodies[1].bulk_temperature = 300.0;
+    const double load = 2e-3, a = 1e-6, d = 6e-6;
+    for (const double far : {1e-5, 0.0}) {
+        auto thermal = configured_plugin<ThermalModel>(
+            {{"friction", kMu}, {"macro_heating_time", 1e-3}, {"neighbour_far_tolerance", far}}, scene);
+        TestContext context(scene);
+        put_summits(context, {{20, 24, load, a, 1.0}, {26, 24, load, a, 1.0}});
+        thermal->run(context);
+        const double f = context.fields.at("partition_factor")(20, 24);
+        CHECK(context.fields.at("partition_factor")(26, 24) == Approx(f).epsilon(1e-12));
+        numerics::HeatedBody disk{.speed = 5.0, .conductivity = conductivity(), .diffusivity = diffusivity(),
+                                  .heating_time = 2 * a / 5.0};
+        const double half = 0.5 * std::sqrt(kPi) * a, per_watt = 1.0 / (kPi * a * a);
+        const double downstream = per_watt * numerics::rectangle_surface_temperature(d, 0, half, half, disk, 1e-10);
+        const double upstream = per_watt * numerics::rectangle_surface_temperature(-d, 0, half, half, disk, 1e-10);
+        const double power = kMu * load * 5.0;
+        const double expected = (1 - f) * power * (downstream - upstream);
+        const Field& disk_temperature = context.fields.at("temperature.lower");
+        const double difference = disk_temperature(26, 24) - disk_temperature(20, 24);
+        INFO("far tolerance " << far << ": partition " << f << ", difference " << difference << " K, expected "
+                              << expected << " K");
+        CHECK(downstream > 3 * upstream);
+        CHECK(difference > 0.0);
+        CHECK(difference == Approx(expected).epsilon(1e-4));
+        // the pin is stationary: its neighbour rise is the same at both summits
+        const Field& pin_temperature = context.fields.at("temperature.upper");
+        CHECK(pin_temperature(26, 24) == Approx(pin_temperature(20, 24)).epsilon(1e-9));
+    }
+}
+
 TEST_CASE("the point-source far field of the neighbours equals their quadrature", "[thermal.multiscale]") {
     // a cluster of elastic and plastic summits 3 - 12 um apart on a fast disk (micro Peclet ~ 1)
     Scene scene = make_scene(48, 48, 1e-6, Boundary::non_periodic, steel(), steel());
@@ -155,6 +195,44 @@ TEST_CASE("the point-source far field of the neighbours equals their quadrature"
     CHECK(largest_neighbour > 0.05);  // the neighbours matter here
     for (const auto& [i, j, load, semi, plastic] : summits)
         CHECK(std::abs(fast_temperature(i, j) - exact_temperature(i, j)) < 1e-5 * (exact_temperature(i, j) - 300.0));
+}
+
+TEST_CASE("the tabulated Hertz self-heating equals the quadrature", "[thermal.multiscale]") {
+    // 24 elastic summits of aspect ratio a_y / a_x 0.3-3 and Fourier number kappa dt / a_x^2
+    // 0.3-30 (a_x 0.4-40 um at U = 2 m/s) on the stationary pin and the moving disk
+    Scene scene = make_scene(64, 64, 1e-6, Boundary::non_periodic, steel(), steel());
+    scene.bodies[0].speed = 0.0;
+    scene.bodies[1].speed = 2.0;
+    scene.bodies[0].bulk_temperature = scene.bodies[1].bulk_temperature = 300.0;
+    const double fourier_per_metre = 2.0 * diffusivity() / 2.0;  // F a_x = 2 kappa / U
+    Field temperature[2];
+    for (const bool table : {true, false}) {
+        auto thermal = configured_plugin<ThermalModel>(
+            {{"friction", kMu}, {"macro_heating_time", 1e-3}, {"self_heating_table", table}}, scene);
+        TestContext context(scene);
+        const Grid& g = scene.grid;
+        for (const char* name : {"pressure", "macro_pressure", "summit.load", "summit.semi_axis_x",
+                                 "summit.semi_axis_y", "summit.plastic_fraction"})
+            context.fields[name] = Field::Zero(g.nx, g.ny);
+        for (int n = 0; n < 24; ++n) {
+            const int i = 6 + 10 * (n % 6), j = 8 + 16 * (n / 6);
+            const double fourier = 0.3 * std::pow(100.0, n / 23.0);
+            const double ratio = 0.3 * std::pow(10.0, ((7 * n) % 24) / 23.0);
+            const double semi_x = fourier_per_metre / fourier;
+            context.fields["summit.load"](i, j) = 1e-3;
+            context.fields["pressure"](i, j) = 1e-3 / g.cell_area();
+            context.fields["summit.semi_axis_x"](i, j) = semi_x;
+            context.fields["summit.semi_axis_y"](i, j) = ratio * semi_x;
+        }
+        thermal->run(context);
+        CHECK(context.scalar("tabulated_self_heating") == (table ? 48 : 0));
+        CHECK(context.scalar("direct_self_heating") == (table ? 0 : 48));
+        temperature[table ? 0 : 1] = context.fields.at("summit.max_temperature");
+    }
+    const Field& direct = temperature[1];
+    for (Eigen::Index n = 0; n < direct.size(); ++n)
+        if (direct.data()[n] > 0.0)
+            CHECK(std::abs(temperature[0].data()[n] - direct.data()[n]) < 1e-6 * (direct.data()[n] - 300.0));
 }
 
 TEST_CASE("thermal.multiscale rejects input it cannot model, naming the key", "[thermal.multiscale]") {

@@ -73,6 +73,10 @@ public:
     // The cached kernel of a body (built on first use).
     std::shared_ptr<const MovingHeatSourceKernel> kernel(const HeatedBody& body, const KernelQuadrature& quadrature);
 
+    // Use this kernel for its body and quadrature (MovingHeatSourceKernel::shared, say) instead of
+    // building one; it must be of this grid.
+    void use_kernel(std::shared_ptr<const MovingHeatSourceKernel> kernel);
+
     // The next local solve starts from the isolated-cell split instead of the previous partition.
     void forget_partition();
 

@@ -85,6 +85,12 @@ public:
     // not exist (steady_state_problem).
     MovingHeatSourceKernel(const Grid& grid, const HeatedBody& body, const KernelQuadrature& quadrature = {});
 
+    // The kernel from the run's shared tables (numerics/shared_tables.hpp), built and stored
+    // there when it is not: for kernels that many evaluations of a sweep need alike (a fixed
+    // heating time and speed). Equal to the constructor's kernel.
+    static std::shared_ptr<const MovingHeatSourceKernel> shared(const Grid& grid, const HeatedBody& body,
+                                                                const KernelQuadrature& quadrature = {});
+
     double coefficient(int di, int dj) const;
     double self_coefficient() const { return coefficient(0, 0); }
     const Grid& grid() const { return grid_; }
@@ -101,6 +107,7 @@ public:
     double build_seconds() const { return build_seconds_; }
 
 private:
+    MovingHeatSourceKernel() = default;  // filled by shared()
     Grid grid_;
     HeatedBody body_;
     KernelQuadrature quadrature_;

@@ -5,7 +5,7 @@
 namespace tribosim::numerics {
 
 inline constexpr int kVersionMajor = 4;
-inline constexpr int kVersionMinor = 0;
+inline constexpr int kVersionMinor = 1;
 inline constexpr int kVersionPatch = 0;
 
 }  // namespace tribosim::numerics
