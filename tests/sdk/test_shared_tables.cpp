@@ -1,7 +1,8 @@
 // numerics/shared_tables: a table stored once is found under its key (the first one stored wins);
 // only the tables stored since the fork are exported; an export read back into an empty store
 // gives the same tables; a truncated or foreign file adds nothing. MovingHeatSourceKernel::shared
-// equals the kernel it would build, and FlashTemperature::use_kernel solves without building one.
+// equals the kernel it would build, and FlashTemperature::use_kernel solves without building one;
+// shared_random_surface equals random_surface.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "tribosim/numerics/flash_temperature.hpp"
 #include "tribosim/numerics/moving_heat_source.hpp"
+#include "tribosim/numerics/random_surface.hpp"
 #include "tribosim/numerics/shared_tables.hpp"
 
 using namespace tribosim;
@@ -117,5 +119,22 @@ TEST_CASE("a shared moving-heat-source kernel equals the one it would build", "[
     CHECK((t2 - u2).abs().maxCoeff() == 0.0);
     const Grid other{.nx = 12, .ny = 1, .dx = 2e-6, .dy = 4.8e-4, .boundary = Boundary::line_contact};
     CHECK_THROWS_AS(given.use_kernel(MovingHeatSourceKernel::shared(other, disk)), std::invalid_argument);
+    clear_shared_tables();
+}
+
+TEST_CASE("a shared random surface equals the one random_surface generates", "[shared_tables]") {
+    clear_shared_tables();
+    const Grid grid{.nx = 32, .ny = 24, .dx = 1e-6, .dy = 1e-6, .boundary = Boundary::periodic};
+    RandomSurfaceSpec spec;
+    spec.rq = 2e-7;
+    spec.correlation_length_x = spec.correlation_length_y = 4e-6;
+    spec.seed = 11;
+    const Field generated = random_surface(grid, spec);
+    CHECK((shared_random_surface(grid, spec) - generated).abs().maxCoeff() == 0.0);
+    CHECK((shared_random_surface(grid, spec) - generated).abs().maxCoeff() == 0.0);
+    CHECK(shared_tables_count() == 1);
+    spec.seed = 12;  // another seed, another surface
+    CHECK((shared_random_surface(grid, spec) - generated).abs().maxCoeff() > 1e-8);
+    CHECK(shared_tables_count() == 2);
     clear_shared_tables();
 }

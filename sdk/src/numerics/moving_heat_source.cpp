@@ -565,6 +565,7 @@ double point_source_heated(double x, double r, double speed, double conductivity
     const double prefactor = 1.0 / (4.0 * std::numbers::pi * conductivity * r);
     if (std::isinf(time)) return 2.0 * prefactor * std::exp(along - std::abs(pe));
     const double root = 2.0 * std::sqrt(diffusivity * time);
+    if (speed == 0.0) return 2.0 * prefactor * std::erfc(r / root);  // the same two terms, without e^0
     return prefactor *
            (scaled_erfc(along - pe, (r - speed * time) / root) + scaled_erfc(along + pe, (r + speed * time) / root));
 }

@@ -3,11 +3,13 @@
 #include <fftw3.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 
 #include "tribosim/numerics/fftw_planner.hpp"
+#include "tribosim/numerics/shared_tables.hpp"
 
 namespace tribosim::numerics {
 
@@ -118,6 +120,22 @@ Field random_surface(const Grid& grid, const RandomSurfaceSpec& input) {
     if (!(realised_rq > 0.0)) throw std::invalid_argument("random_surface: the filtered field is zero");
     height *= spec.rq / realised_rq;
     return height;
+}
+
+Field shared_random_surface(const Grid& grid, const RandomSurfaceSpec& spec) {
+    char key[512];
+    std::snprintf(key, sizeof key,
+                  "random surface: grid %d x %d, %.17g x %.17g m; shape %d, rq %.17g m, correlation lengths %.17g "
+                  "%.17g m, hurst %.17g, wavelengths %.17g %.17g %.17g m, seed %llu",
+                  grid.nx, grid.ny, grid.dx, grid.dy, static_cast<int>(spec.shape), spec.rq, spec.correlation_length_x,
+                  spec.correlation_length_y, spec.hurst, spec.rolloff_wavelength, spec.short_cutoff_wavelength,
+                  spec.long_cutoff_wavelength, static_cast<unsigned long long>(spec.seed));
+    SharedTable table = find_shared_table(key);
+    if (!table) {
+        const Field field = random_surface(grid, spec);
+        table = store_shared_table(key, std::vector<double>(field.data(), field.data() + field.size()));
+    }
+    return Eigen::Map<const Field>(table->data(), grid.nx, grid.ny);
 }
 
 }  // namespace tribosim::numerics

@@ -81,7 +81,7 @@ public:
                 throw ParameterError("correlation_length_y", "is below the grid spacing dy: not resolved");
         }
         try {
-            contribution_ = numerics::random_surface(grid, spec);
+            contribution_ = numerics::shared_random_surface(grid, spec);
         } catch (const std::invalid_argument& error) {
             throw ParameterError("spectrum", error.what());
         }

@@ -46,6 +46,10 @@ double spectrum_filter(const RandomSurfaceSpec& spec, double qx, double qy);
 // An nx-by-ny zero-mean surface with rq exactly spec.rq.
 Field random_surface(const Grid& grid, const RandomSurfaceSpec& spec);
 
+// random_surface, kept in the run's shared tables (shared_tables.hpp): the evaluations of a sweep
+// on the same surface generate it once. The same field as random_surface.
+Field shared_random_surface(const Grid& grid, const RandomSurfaceSpec& spec);
+
 // The standard normal stream used by random_surface (exposed for tests): `count` values.
 std::vector<double> standard_normal_stream(std::uint64_t seed, std::size_t count);
 
