@@ -89,6 +89,12 @@ TEST_CASE("an elliptic summit satisfies both Hertz equations and agrees with Ham
         CHECK(turned.semi_axis_y == Approx(a).epsilon(1e-12));
         CHECK(turned.load == Approx(r.load).epsilon(1e-12));
     }
+    // the root of the curvature ratio near a circle and for a long ridge (the ratio itself is
+    // evaluated to about 1e-10 there: (K - E) / e^2 cancels just above the series limit e = 1e-3)
+    for (double ratio : {1.0 + 1e-9, 1.000001, 1.0001, 1.01, 300.0, 3000.0}) {
+        const auto h = numerics::elliptic_hertz(ratio * 2e-6, 2e-6);
+        CHECK(numerics::hertz_curvature_ratio(h.eccentricity) == Approx(ratio).epsilon(1e-9));
+    }
 }
 
 TEST_CASE("area and load are continuous at omega_e and omega_p and the mean pressure tends to H") {

@@ -48,41 +48,37 @@ EllipticHertz elliptic_hertz(double radius_x, double radius_y) {
     hertz.major_along_x = radius_x >= radius_y;
     double e = 0.0;
     if (ratio > 1.0) {
-        // bracket the root in e of hertz_curvature_ratio(e) = ratio, then Illinois regula falsi
+        // the root in e of hertz_curvature_ratio(e) = ratio, bracketed by [0, 1)
         double lo = 0.0, hi = 1.0 - 1e-15;
-        double f_lo = 1.0 - ratio, f_hi = hertz_curvature_ratio(hi) - ratio;
-        if (f_hi < 0.0) throw std::invalid_argument("elliptic_hertz: radius ratio beyond the range of the solution");
+        if (hertz_curvature_ratio(hi) < ratio)
+            throw std::invalid_argument("elliptic_hertz: radius ratio beyond the range of the solution");
         // a first guess from Hamrock & Brewe 1983, k = a/b = 1.0339 (B/A)^0.636
         const double k_guess = 1.0339 * std::pow(ratio, 0.636);
         const double e_guess = std::sqrt(std::max(0.0, 1.0 - 1.0 / (k_guess * k_guess)));
-        for (double probe : {e_guess * 0.9, std::min(hi, e_guess * 1.1 + 1e-3)}) {
-            const double f = hertz_curvature_ratio(probe) - ratio;
-            if (f < 0.0 && probe > lo) {
-                lo = probe;
-                f_lo = f;
-            } else if (f >= 0.0 && probe < hi) {
-                hi = probe;
-                f_hi = f;
-            }
-        }
-        int side = 0;
+        // safeguarded Newton from the guess: dK/de = E / (e (1 - e^2)) - K / e, dE/de = (E - K) / e
+        // give the slope of (E / (1 - e^2) - K) / (K - E); a step leaving the bracket bisects it
+        e = std::clamp(e_guess, lo, hi);
+        if (!(e > lo && e < hi)) e = 0.5 * (lo + hi);
         for (int iteration = 0; iteration < 200 && hi - lo > 1e-15; ++iteration) {
-            e = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-            if (!(e > lo && e < hi)) e = 0.5 * (lo + hi);
-            const double f = hertz_curvature_ratio(e) - ratio;
-            if (f == 0.0) break;
-            if (f < 0.0) {
+            const EllipticDifferences d = differences(e);
+            const double f = d.e_minus_k / d.k_minus_e - ratio;
+            if (f == 0.0 || std::abs(f) < 1e-15 * ratio) break;
+            if (f < 0.0)
                 lo = e;
-                f_lo = f;
-                if (side == -1) f_hi *= 0.5;
-                side = -1;
-            } else {
+            else
                 hi = e;
-                f_hi = f;
-                if (side == 1) f_lo *= 0.5;
-                side = 1;
+            const double e2 = e * e, k = d.first, second = d.second;
+            const double dk = second / (e * (1.0 - e2)) - k / e, de = (second - k) / e;
+            const double numerator = second / (1.0 - e2) - k, denominator = k - second;
+            const double dnumerator = de / (1.0 - e2) + 2.0 * e * second / ((1.0 - e2) * (1.0 - e2)) - dk;
+            const double slope = (dnumerator * denominator - numerator * (dk - de)) / (denominator * denominator);
+            double next = e - f / slope;
+            if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+            if (std::abs(next - e) <= 1e-16) {
+                e = next;
+                break;
             }
-            if (std::abs(f) < 1e-15 * ratio) break;
+            e = next;
         }
     }
     const EllipticDifferences d = differences(e);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "tribosim/numerics/shared_tables.hpp"
 
@@ -121,6 +122,50 @@ double cell_edge_difference(double xi, double u, const Direction& d) {
     return 4.0 * d.half / period * series;
 }
 
+// One edge t of a cell at u, kept as erf(t) near 0 and as erfc(|t|) in the tails, so that the
+// difference of two edges has the accuracy of erf_difference.
+struct Edge {
+    double t, value;
+    bool near_zero;
+};
+Edge edge_at(double t) {
+    if (std::abs(t) < 0.5) return {t, std::erf(t), true};
+    return {t, std::erfc(std::abs(t)), false};
+}
+// erf(upper) - erf(lower)
+double edge_difference(const Edge& upper, const Edge& lower) {
+    if (upper.near_zero && lower.near_zero) return upper.value - lower.value;
+    if (!upper.near_zero && !lower.near_zero && (upper.t > 0.0) == (lower.t > 0.0))
+        return upper.t > 0.0 ? lower.value - upper.value : upper.value - lower.value;
+    const auto erf_of = [](const Edge& e) { return e.near_zero ? e.value : std::copysign(1.0 - e.value, e.t); };
+    return erf_of(upper) - erf_of(lower);
+}
+
+// Whether the offsets xi[0..n) of a non-periodic direction belong to adjacent cells, stepping by
+// +-2 half (to 1e-12 of the cell): their cells share edges.
+bool adjacent_cells(const double* xi, Eigen::Index n, const Direction& d) {
+    if (d.periodic || n < 2) return false;
+    const double step = xi[1] - xi[0];
+    if (!(std::abs(std::abs(step) - 2.0 * d.half) <= 1e-12 * d.half)) return false;
+    for (Eigen::Index k = 1; k + 1 < n; ++k)
+        if (!(std::abs(xi[k + 1] - xi[k] - step) <= 1e-12 * d.half)) return false;
+    return true;
+}
+
+// cell_edge_difference of adjacent cells (adjacent_cells), out[k] for xi[k]: n + 1 edges of one
+// erf or erfc each instead of two per cell. edges: work space of n + 1.
+void adjacent_cell_differences(const double* xi, Eigen::Index n, double u, const Direction& d, Edge* edges,
+                               double* out) {
+    const double carried = d.drift * u * u;
+    const bool ascending = xi[1] > xi[0];
+    // ascending: the lower edge of cell 0, then the upper edge of each cell; descending: the upper
+    // edge of cell 0, then the lower edge of each cell
+    edges[0] = edge_at((xi[0] - carried + (ascending ? -d.half : d.half)) / u);
+    for (Eigen::Index k = 0; k < n; ++k) edges[k + 1] = edge_at((xi[k] - carried + (ascending ? d.half : -d.half)) / u);
+    for (Eigen::Index k = 0; k < n; ++k)
+        out[k] = ascending ? edge_difference(edges[k + 1], edges[k]) : edge_difference(edges[k], edges[k + 1]);
+}
+
 // Initial spans of [u_begin, u_end] (u_begin > 0 for a switched-off source): 8 equal ones on
 // the linear part [u_begin, min(u_end, 1)], then geometric ones in s = 1/u down to the scale of
 // the farthest offset, then the rest down to 1 / u_end.
@@ -178,6 +223,7 @@ struct PanelSampler {
     int self_x;
     double scale;
     Eigen::MatrixXd difference;  // work space: Kronrod minus Gauss at every offset
+    std::vector<Edge> edges;     // work space of adjacent_cell_differences
 
     Panel evaluate(const Span& span) {
         const ReferenceRule& r = rule();
@@ -190,9 +236,18 @@ struct PanelSampler {
         panel.edge_y.resize(count_y, kNodes);
         panel.weight.resize(kNodes);
         Eigen::VectorXd error_weight(kNodes);
+        const bool shared_x = adjacent_cells(xi.data(), count_x, along_x);
+        const bool shared_y = adjacent_cells(eta.data(), count_y, along_y);
+        edges.resize(static_cast<std::size_t>(std::max(count_x, count_y) + 1));
         for (int k = 0; k < kNodes; ++k) {
-            for (int i = 0; i < count_x; ++i) panel.edge_x(i, k) = cell_edge_difference(xi[i], u[k], along_x);
-            for (int j = 0; j < count_y; ++j) panel.edge_y(j, k) = cell_edge_difference(eta[j], u[k], along_y);
+            if (shared_x)
+                adjacent_cell_differences(xi.data(), count_x, u[k], along_x, edges.data(), &panel.edge_x(0, k));
+            else
+                for (int i = 0; i < count_x; ++i) panel.edge_x(i, k) = cell_edge_difference(xi[i], u[k], along_x);
+            if (shared_y)
+                adjacent_cell_differences(eta.data(), count_y, u[k], along_y, edges.data(), &panel.edge_y(0, k));
+            else
+                for (int j = 0; j < count_y; ++j) panel.edge_y(j, k) = cell_edge_difference(eta[j], u[k], along_y);
             panel.weight[k] = r.kronrod[k] * jacobian[k] * scale;
             error_weight[k] = (r.kronrod[k] - r.gauss[k]) * jacobian[k] * scale;
         }
@@ -345,7 +400,8 @@ MovingHeatSourceKernel::MovingHeatSourceKernel(const Grid& grid, const HeatedBod
     const double farthest = std::max(xi.cwiseAbs().maxCoeff(), eta.maxCoeff());
     const double scale = h / (4.0 * body.conductivity * std::sqrt(std::numbers::pi));
 
-    PanelSampler sampler{xi, eta, multiplicity, along_x, along_y, self_x, scale, Eigen::MatrixXd(count_x_, count_y_)};
+    PanelSampler sampler{
+        xi, eta, multiplicity, along_x, along_y, self_x, scale, Eigen::MatrixXd(count_x_, count_y_), {}};
     std::vector<Panel> panels;
     for (const Span& span : initial_spans(u_begin, u_end, farthest)) panels.push_back(sampler.evaluate(span));
     const Refinement refinement = refine(panels, sampler, quadrature);
@@ -504,13 +560,23 @@ double rectangle_grid_surface_temperature(double x, double y, double half_x, dou
         bool operator<(const Piece& other) const { return error < other.error; }
     };
     Eigen::VectorXd edge_x(xi.size()), edge_y(eta.size());  // work space, reused by every node
+    // sub-rectangles side by side (a Hertz source's tensor grid) share their edges
+    const bool shared_x = adjacent_cells(xi.data(), xi.size(), along_x);
+    const bool shared_y = adjacent_cells(eta.data(), eta.size(), along_y);
+    std::vector<Edge> edges(static_cast<std::size_t>(std::max(xi.size(), eta.size()) + 1));
     auto evaluate = [&](const Span& span) {
         double u[kNodes], jacobian[kNodes];
         span_nodes(span, u, jacobian);
         double kronrod = 0.0, gauss = 0.0;
         for (int k = 0; k < kNodes; ++k) {
-            for (Eigen::Index a = 0; a < xi.size(); ++a) edge_x[a] = cell_edge_difference(xi[a], u[k], along_x);
-            for (Eigen::Index b = 0; b < eta.size(); ++b) edge_y[b] = cell_edge_difference(eta[b], u[k], along_y);
+            if (shared_x)
+                adjacent_cell_differences(xi.data(), xi.size(), u[k], along_x, edges.data(), edge_x.data());
+            else
+                for (Eigen::Index a = 0; a < xi.size(); ++a) edge_x[a] = cell_edge_difference(xi[a], u[k], along_x);
+            if (shared_y)
+                adjacent_cell_differences(eta.data(), eta.size(), u[k], along_y, edges.data(), edge_y.data());
+            else
+                for (Eigen::Index b = 0; b < eta.size(); ++b) edge_y[b] = cell_edge_difference(eta[b], u[k], along_y);
             const double f = edge_x.dot(weights * edge_y) * jacobian[k] * scale;
             kronrod += r.kronrod[k] * f;
             gauss += r.gauss[k] * f;

@@ -289,6 +289,7 @@ private:
         double self[2] = {0, 0};    // K
         double neighbours[2] = {0, 0};
         double share1 = 0.5;  // micro partition: fraction of `heat` into body 1
+        double skip_distance[2] = {kInfinity, kInfinity};  // m, beyond it this source is left out
     };
 
     template <class Friction>
@@ -456,6 +457,7 @@ private:
         }
         const int reach_i = static_cast<int>(std::ceil(reach / grid_.dx));
         const int reach_j = static_cast<int>(std::ceil(reach / grid_.dy));
+        set_skip_distances();
         const auto by_row = [](const MicroContact& c, int row) { return c.i < row; };
         for (MicroContact& target : contacts_) {
             const auto first = std::lower_bound(contacts_.begin(), contacts_.end(), target.i - reach_i, by_row);
@@ -480,10 +482,34 @@ private:
         }
     }
 
+    // A distance beyond which each source's bound (add_neighbour) is below the tolerance for every
+    // target, from erfc(z) <= exp(-z^2): a pair farther apart is left out without evaluating it.
+    void set_skip_distances() {
+        double lowest_self = kInfinity;
+        for (const MicroContact& c : contacts_) lowest_self = std::min(lowest_self, std::max(c.self[0], c.self[1]));
+        const double threshold = neighbour_tolerance_ * lowest_self;
+        for (MicroContact& c : contacts_)
+            for (int b = 0; b < 2; ++b) {
+                const HeatedBody& body = bodies_[b].heated;
+                const double watts = std::abs(b == 0 ? c.share1 * c.heat : (1.0 - c.share1) * c.heat);
+                // bound(near) <= watts / (2 pi K length) exp(-(near / length)^2) for near >= length
+                const double length = 2.0 * std::sqrt(body.diffusivity * c.contact_time);
+                const double ratio = watts / (2.0 * kPi * body.conductivity * length * threshold);
+                const double near = threshold > 0.0 && std::isfinite(ratio)
+                                        ? length * std::max(1.0, std::sqrt(std::max(0.0, std::log(ratio))))
+                                        : kInfinity;
+                c.skip_distance[b] = near + 2.0 * std::max(c.semi_x, c.semi_y) + std::abs(body.speed) * c.contact_time;
+            }
+    }
+
     // the rise that source s adds at the centre of `target`, (x, y) from the centre of s
     void add_neighbour(MicroContact& target, const MicroContact& s, double x, double y) const {
+        const double squared = x * x + y * y;
+        if (squared > s.skip_distance[0] * s.skip_distance[0] && squared > s.skip_distance[1] * s.skip_distance[1])
+            return;
         const double distance = std::hypot(x, y);
         for (int b = 0; b < 2; ++b) {
+            if (distance > s.skip_distance[b]) continue;
             HeatedBody body = bodies_[b].heated;
             body.heating_time = s.contact_time;
             const double watts = b == 0 ? s.share1 * s.heat : (1.0 - s.share1) * s.heat;
