@@ -221,6 +221,10 @@ std::recursive_mutex& process_mutex() {
     return mutex;
 }
 thread_local std::unique_lock<std::recursive_mutex>* worker_lock = nullptr;
+// numerics::wisdom_fingerprint() of this process's FFTW wisdom, what its points inherit (guarded
+// by process_mutex: read before each fork, updated after each point's wisdom is read back)
+std::uint64_t parent_wisdom = 0;
+bool parent_wisdom_known = false;
 
 // Runs jobs 0..count-1 on `threads` threads.
 void parallel_for(int count, int threads, const std::function<void(int)>& job) {
@@ -474,6 +478,10 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
             point.message = "not run: the run is being interrupted";
             return point;
         }
+        if (!parent_wisdom_known) {  // what the points inherit, to tell whether they learnt more
+            parent_wisdom = numerics::wisdom_fingerprint();
+            parent_wisdom_known = true;
+        }
         std::fflush(nullptr);  // nothing buffered in the parent is written twice
         pid = ::fork();
         if (pid == 0) {
@@ -486,6 +494,7 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
             for (auto& child : live_children) child = 0;
             use_activity_buffer(shared);
             numerics::mark_shared_tables_inherited();
+            const std::uint64_t inherited_wisdom = parent_wisdom;
             PointResult result;
             try {
                 result = work(working);
@@ -495,7 +504,8 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
             }
             bool written = false;
             try {
-                numerics::export_wisdom(wisdom_file.string());
+                // written back only when the point learnt something (the job's process parses it)
+                if (numerics::wisdom_fingerprint() != inherited_wisdom) numerics::export_wisdom(wisdom_file.string());
                 numerics::export_new_shared_tables(tables_file.string());
                 std::ofstream out(result_file);
                 out << point_json(result).dump();
@@ -547,6 +557,7 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
     if (fs::exists(wisdom_file, error)) {
         std::lock_guard lock(process_mutex());  // the planner lock is never held across a fork
         numerics::import_wisdom(wisdom_file.string());
+        parent_wisdom = numerics::wisdom_fingerprint();
     }
     fs::remove(wisdom_file, error);
     if (fs::exists(tables_file, error)) {

@@ -191,3 +191,18 @@ TEST_CASE("FFTW wisdom round trip", "[convolution]") {
     CHECK_FALSE(tribosim::numerics::import_wisdom("/nonexistent/dir/wisdom.txt"));
     std::remove(path.c_str());
 }
+
+TEST_CASE("the wisdom fingerprint changes when a new transform is planned, and only then", "[convolution]") {
+    const std::uint64_t before = tribosim::numerics::wisdom_fingerprint();
+    CHECK(tribosim::numerics::wisdom_fingerprint() == before);
+    // a transform shape no other test plans (planned by measuring: new wisdom)
+    const Grid grid = make_grid(37, 29, Boundary::periodic);
+    Convolution convolution(grid);
+    Field out;
+    convolution.apply(convolution.spectrum(even_kernel), random_field(grid, 7), out);
+    const std::uint64_t after = tribosim::numerics::wisdom_fingerprint();
+    CHECK(after != before);
+    Convolution again(grid);  // the same shape: the plans are reused, nothing learnt
+    again.apply(again.spectrum(even_kernel), random_field(grid, 8), out);
+    CHECK(tribosim::numerics::wisdom_fingerprint() == after);
+}

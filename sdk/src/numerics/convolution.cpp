@@ -457,6 +457,18 @@ bool export_wisdom(const std::string& path) {
     return fftw_export_wisdom_to_filename(path.c_str()) != 0;
 }
 
+std::uint64_t wisdom_fingerprint() {
+    std::lock_guard<std::mutex> lock(planner_mutex());
+    std::uint64_t hash = 14695981039346656037ull;
+    fftw_export_wisdom(
+        [](char c, void* data) {
+            auto& h = *static_cast<std::uint64_t*>(data);
+            h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+        },
+        &hash);
+    return hash;
+}
+
 void set_planner_effort(PlannerEffort effort) {
     std::lock_guard<std::mutex> lock(planner_mutex());
     switch (effort) {

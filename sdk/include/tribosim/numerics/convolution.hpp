@@ -14,6 +14,7 @@
 // displacement is not), has a real spectrum; it is detected (to 1e-12 of the largest coefficient) and stored as real
 // numbers, halving memory and work of the spectral product.
 #include <complex>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -97,6 +98,9 @@ bool import_wisdom(const std::string& path);
 // ("" when none of them is set).
 std::string default_wisdom_path();
 bool export_wisdom(const std::string& path);
+// A 64-bit fingerprint (FNV-1a) of this process's wisdom as FFTW would export it: equal
+// fingerprints mean nothing was learnt in between (a point's process need not write it back).
+std::uint64_t wisdom_fingerprint();
 
 // Planner effort for plans made from now on (default: measure). `estimate` plans instantly
 // with slower transforms; `patient` plans long for the fastest ones.
