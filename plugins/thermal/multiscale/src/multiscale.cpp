@@ -61,14 +61,14 @@ double hertz_centre_rise(double semi_x, double semi_y, const HeatedBody& body, i
 // under a micro contact of semi-axes a_x, a_y heated for dt = 2 a_x / U, hertz_centre_rise is
 // Phi(r, F) / (K a_x), r = a_y / a_x, F = kappa dt / a_x^2 (lengths in a_x, times in a_x^2 / kappa:
 // a body of unit K and kappa, speed 2 s / F, heated for F, under semi-axes 1 and r). ln Phi is
-// tabulated over ln r and ln F on fixed patches (an octave of r by a decade of F), each a
-// kTableNodes x kTableNodes Chebyshev interpolant of values computed on first use and kept in
+// tabulated over ln r and ln F on fixed patches (three octaves of r by a decade of F), each a
+// kRatioNodes x kFourierNodes Chebyshev interpolant of values computed on first use and kept in
 // the run's shared tables (numerics/shared_tables.hpp), so that later evaluations of a sweep
 // reuse them. A patch does not depend on which evaluation asked for it first.
-constexpr int kTableNodes = 10;
+constexpr int kRatioNodes = 10, kFourierNodes = 10;
 constexpr double kTableRatioLow = 1.0 / 64.0, kTableRatioHigh = 64.0;  // r
 constexpr double kTableFourierLow = 1e-4, kTableFourierHigh = 1e4;    // F
-const double kRatioPatch = std::log(2.0), kFourierPatch = std::log(10.0);
+const double kRatioPatch = std::log(8.0), kFourierPatch = std::log(10.0);
 const int kRatioPatches = static_cast<int>(std::lround(std::log(kTableRatioHigh / kTableRatioLow) / kRatioPatch));
 const int kFourierPatches =
     static_cast<int>(std::lround(std::log(kTableFourierHigh / kTableFourierLow) / kFourierPatch));
@@ -84,24 +84,24 @@ std::shared_ptr<const numerics::ChebyshevInterpolant2D> self_heating_patch(doubl
     std::snprintf(key, sizeof key,
                   "thermal.multiscale hertz centre rise: s %.17g, m %d, tolerance %.17g, patch %d %d of %d x %d "
                   "nodes",
-                  speed_ratio, subdivisions, tolerance, ratio_patch, fourier_patch, kTableNodes, kTableNodes);
+                  speed_ratio, subdivisions, tolerance, ratio_patch, fourier_patch, kRatioNodes, kFourierNodes);
     numerics::SharedTable table = numerics::find_shared_table(key);
     if (!table) {
-        const Eigen::VectorXd log_ratio = numerics::ChebyshevInterpolant2D::nodes(u0, u1, kTableNodes);
-        const Eigen::VectorXd log_fourier = numerics::ChebyshevInterpolant2D::nodes(v0, v1, kTableNodes);
-        std::vector<double> values(static_cast<std::size_t>(kTableNodes * kTableNodes));
+        const Eigen::VectorXd log_ratio = numerics::ChebyshevInterpolant2D::nodes(u0, u1, kRatioNodes);
+        const Eigen::VectorXd log_fourier = numerics::ChebyshevInterpolant2D::nodes(v0, v1, kFourierNodes);
+        std::vector<double> values(static_cast<std::size_t>(kRatioNodes * kFourierNodes));
         HertzWorkspace work;
-        for (int a = 0; a < kTableNodes; ++a)
-            for (int b = 0; b < kTableNodes; ++b) {
+        for (int a = 0; a < kRatioNodes; ++a)
+            for (int b = 0; b < kFourierNodes; ++b) {
                 const double fourier = std::exp(log_fourier[b]);
                 const HeatedBody body{
                     .speed = 2.0 * speed_ratio / fourier, .conductivity = 1.0, .diffusivity = 1.0, .heating_time = fourier};
-                values[static_cast<std::size_t>(a + kTableNodes * b)] =
+                values[static_cast<std::size_t>(a + kRatioNodes * b)] =
                     std::log(hertz_centre_rise(1.0, std::exp(log_ratio[a]), body, subdivisions, tolerance, work));
             }
         table = numerics::store_shared_table(key, std::move(values));
     }
-    const Eigen::Map<const Eigen::MatrixXd> values(table->data(), kTableNodes, kTableNodes);
+    const Eigen::Map<const Eigen::MatrixXd> values(table->data(), kRatioNodes, kFourierNodes);
     return std::make_shared<const numerics::ChebyshevInterpolant2D>(values, u0, u1, v0, v1);
 }
 
