@@ -206,13 +206,34 @@ public:
         for (Eigen::Index n = 0; n < heat.size(); ++n)
             heat.data()[n] = friction_at(n) * pressure.data()[n] * sliding_speed_;
 
-        // macroscopic part (eq. 15): the Hertz pressure with R_eq, local partition (Paper A)
+        // macroscopic part (eq. 15): the Hertz pressure with R_eq, local partition (Paper A). On a
+        // line-contact grid a source uniform along y (the Hertz strip with a uniform friction
+        // coefficient) has a temperature uniform along y: it is solved on one row of cells spanning
+        // the period L_y (its periodic images summed by the kernel), a kernel ny times smaller to
+        // build; otherwise on the whole grid.
         const Field& macro = context.field("macro_pressure");
-        macro_heat_.resize(grid_.nx, grid_.ny);
-        macro_contact_.resize(grid_.nx, grid_.ny);
-        for (Eigen::Index n = 0; n < macro.size(); ++n) {
-            macro_heat_.data()[n] = friction_at(n) * macro.data()[n] * sliding_speed_;
-            macro_contact_.data()[n] = macro.data()[n] > 0.0 ? 1.0 : 0.0;
+        const auto macro_heat_at = [&](Eigen::Index n) { return friction_at(n) * macro.data()[n] * sliding_speed_; };
+        bool uniform_along_y = grid_.boundary == Boundary::line_contact;
+        for (int i = 0; i < grid_.nx && uniform_along_y; ++i) {
+            const Eigen::Index first = static_cast<Eigen::Index>(i) * grid_.ny;
+            for (int j = 1; j < grid_.ny && uniform_along_y; ++j)
+                uniform_along_y = macro_heat_at(first + j) == macro_heat_at(first);
+        }
+        if (uniform_along_y) {
+            row_heat_.resize(grid_.nx, 1);
+            row_contact_.resize(grid_.nx, 1);
+            for (int i = 0; i < grid_.nx; ++i) {
+                const Eigen::Index first = static_cast<Eigen::Index>(i) * grid_.ny;
+                row_heat_(i, 0) = macro_heat_at(first);
+                row_contact_(i, 0) = macro.data()[first] > 0.0 ? 1.0 : 0.0;
+            }
+        } else {
+            macro_heat_.resize(grid_.nx, grid_.ny);
+            macro_contact_.resize(grid_.nx, grid_.ny);
+            for (Eigen::Index n = 0; n < macro.size(); ++n) {
+                macro_heat_.data()[n] = macro_heat_at(n);
+                macro_contact_.data()[n] = macro.data()[n] > 0.0 ? 1.0 : 0.0;
+            }
         }
         double heating_time = macro_time_ > 0.0 ? macro_time_ : kInfinity;
         if (loop_time_) {
@@ -225,7 +246,7 @@ public:
         Field& temperature1 = context.output("temperature." + names_[0]);
         Field& temperature2 = context.output("temperature." + names_[1]);
         Field& partition = context.output("partition_factor");
-        const numerics::FlashResult result = solve_macro(temperature1, temperature2, partition);
+        const numerics::FlashResult result = solve_macro(uniform_along_y, temperature1, temperature2, partition);
         context.report_convergence(result.iterations, result.residual, result.converged);
         if (!result.converged)
             throw ConvergenceError("thermal.multiscale: the macroscopic local partition did not reach the tolerance",
@@ -299,6 +320,7 @@ private:
         const Field& semi_x = context.field("summit.semi_axis_x");
         const Field& semi_y = context.field("summit.semi_axis_y");
         const Field& plastic = context.field("summit.plastic_fraction");
+        const Field& macro = context.field("macro_pressure");
         contacts_.clear();
         for (int i = 0; i < grid_.nx; ++i)
             for (int j = 0; j < grid_.ny; ++j) {
@@ -318,7 +340,7 @@ private:
                 // the macro source of the last contact time is the micro contact's (eq. 15): remove its
                 // short-time rise, 2 q_b sqrt(kappa_b dt / pi) / K_b (a source wide compared with
                 // sqrt(kappa dt) and |V| dt), q_b the macro flux into body b
-                const double macro_flux = macro_heat_(cell);
+                const double macro_flux = friction_at(cell) * macro(cell) * sliding_speed_;
                 const double shares[2] = {partition(cell), 1.0 - partition(cell)};
                 const double base[2] = {temperature1(cell), temperature2(cell)};
                 for (int b = 0; b < 2; ++b) {
@@ -330,14 +352,10 @@ private:
             }
     }
 
-    // The macroscopic flash temperature. On a line-contact grid a source uniform along y (the Hertz
-    // strip with a uniform friction coefficient) has a temperature uniform along y: it is solved on
-    // one row of cells spanning the period L_y (its periodic images summed by the kernel), a
-    // kernel ny times smaller to build; otherwise on the whole grid.
-    numerics::FlashResult solve_macro(Field& temperature1, Field& temperature2, Field& partition) {
-        bool uniform_along_y = grid_.boundary == Boundary::line_contact;
-        for (int i = 0; i < grid_.nx && uniform_along_y; ++i)
-            uniform_along_y = (macro_heat_.row(i) == macro_heat_(i, 0)).all();
+    // The macroscopic flash temperature, on one row (row_heat_, row_contact_) or on the whole grid
+    // (macro_heat_, macro_contact_)
+    numerics::FlashResult solve_macro(bool uniform_along_y, Field& temperature1, Field& temperature2,
+                                      Field& partition) {
         if (!uniform_along_y) {
             if (!solver_) solver_ = std::make_unique<numerics::FlashTemperature>(grid_);
             return solver_->solve(bodies_[0], bodies_[1], macro_heat_, macro_contact_, options_, temperature1,
@@ -353,8 +371,6 @@ private:
             for (const FlashBody& body : bodies_)
                 row_solver_->use_kernel(numerics::MovingHeatSourceKernel::shared(row_solver_->grid(), body.heated,
                                                                                  options_.quadrature));
-        row_heat_ = macro_heat_.col(0);
-        row_contact_ = macro_contact_.col(0);
         const numerics::FlashResult result = row_solver_->solve(bodies_[0], bodies_[1], row_heat_, row_contact_,
                                                                 options_, row_t1_, row_t2_, row_partition_);
         temperature1 = row_t1_.col(0).replicate(1, grid_.ny);
