@@ -33,6 +33,10 @@ public:
                     "zeta: the Hertz contact uses R_eq = zeta R_macro (Paper B eq. 16, read as R_eq / R_macro; 8 "
                     "for the Paper B/C rig)",
                     8.0, {0.0, kInfinity, true})
+            .number("macro_half_width", "m",
+                    "half-width (cylinder) or radius (sphere) of the macroscopic contact, e.g. a measured one, "
+                    "with the Hertz pressure shape for the load; 0: the Hertz contact of R_eq",
+                    0.0, {0.0})
             .number("contact_length", "m",
                     "cylinder: length of the real contact along y; the mesh carries load * L_mesh / "
                     "contact_length. 0: the load is the load on the mesh",
@@ -57,7 +61,9 @@ public:
         rough_ = scene.body_index(params.string("rough_body"));
         height_name_ = "height." + scene.bodies[rough_].name;
         cylinder_ = params.string("macro_shape") == "cylinder";
-        radius_ = params.number("radius") * params.number("radius_correction");
+        correction_ = params.number("radius_correction");
+        radius_ = params.number("radius") * correction_;
+        given_half_width_ = params.number("macro_half_width");
         contact_length_ = params.number("contact_length");
         friction_ = params.number("friction");
         tolerance_ = params.number("tolerance");
@@ -185,7 +191,9 @@ private:
         if (!(load > 0.0)) return;
         if (cylinder_) {
             const double w = load / grid_.length_y();  // N/m
-            half_width_ = std::sqrt(4.0 * w * radius_ / (kPi * modulus));
+            half_width_ = given_half_width_ > 0.0 ? given_half_width_ : std::sqrt(4.0 * w * radius_ / (kPi * modulus));
+            // the R_eq / R_macro whose Hertz contact has this width (b^2 = 4 w R / (pi E*))
+            implied_correction_ = kPi * modulus * half_width_ * half_width_ / (4.0 * w * (radius_ / correction_));
             peak_ = 2.0 * w / (kPi * half_width_);
             if (grid_.x(0) - 0.5 * grid_.dx > -half_width_)
                 throw InputError("scene.grid", "the macroscopic Hertz contact (half-width " +
@@ -202,7 +210,9 @@ private:
             }
             return;
         }
-        half_width_ = std::cbrt(3.0 * load * radius_ / (4.0 * modulus));
+        half_width_ = given_half_width_ > 0.0 ? given_half_width_ : std::cbrt(3.0 * load * radius_ / (4.0 * modulus));
+        // a^3 = 3 F R / (4 E*)
+        implied_correction_ = 4.0 * modulus * half_width_ * half_width_ * half_width_ / (3.0 * load * (radius_ / correction_));
         peak_ = 3.0 * load / (2.0 * kPi * half_width_ * half_width_);
         if (grid_.x(0) - 0.5 * grid_.dx > -half_width_ || grid_.y(0) - 0.5 * grid_.dy > -half_width_)
             throw InputError("scene.grid", "the macroscopic Hertz contact (radius " + format_number(half_width_) +
@@ -292,6 +302,7 @@ private:
         context.set_scalar("macro_load", macro.sum() * cell_area / mesh_fraction);
         context.set_scalar("hertz_half_width", half_width_);
         context.set_scalar("hertz_max_pressure", peak_);
+        context.set_scalar("implied_radius_correction", implied_correction_);
         context.set_scalar("summits", static_cast<double>(summits_.size()));
         context.set_scalar("summits_in_contact", regimes[1] + regimes[2] + regimes[3]);
         context.set_scalar("elastic_summits", regimes[1]);
@@ -314,7 +325,9 @@ private:
     int rough_ = 1;
     std::string height_name_;
     bool cylinder_ = true;
-    double radius_ = 0.0;  // R_eq
+    double radius_ = 0.0;      // R_eq
+    double correction_ = 8.0;  // zeta = R_eq / R_macro
+    double given_half_width_ = 0.0, implied_correction_ = 0.0;  // m; the zeta of the contact width used
     double contact_length_ = 0.0, friction_ = 0.0, tolerance_ = 1e-10;
     numerics::AsperityMaterial material_;
     int patch_x_ = 1, patch_y_ = 1, patches_x_ = 1, patches_y_ = 1;

@@ -126,6 +126,23 @@ TEST_CASE("the macro Hertz strip with R_eq = 8 R has the Paper C rig widths", "[
         const Field& macro = context.fields.at("macro_pressure");
         CHECK(macro(10, 0) == Approx(macro(245, 0)).epsilon(1e-9));
         CHECK(context.warnings.size() == (context.scalar("separation") < 0.0 ? 1u : 0u));
+        CHECK(context.scalar("implied_radius_correction") == Approx(8.0).epsilon(1e-12));
+        // the measured width of Paper C Table 4 instead: the Hertz shape over it carries the load,
+        // and zeta = pi E* b^2 / (4 w R) is the one that fits it (6.2 / 8.5 / 12.1 / 28.4)
+        const double measured[] = {348e-6, 364e-6, 354e-6, 384e-6}, fitted[] = {6.2, 8.5, 12.1, 28.4};
+        auto given = configured_plugin<ContactModel>({{"rough_body", std::string("lower")},
+                                                      {"radius", 2e-3},
+                                                      {"contact_length", 3.4e-3},
+                                                      {"macro_half_width", measured[n] / 2}},
+                                                     scene);
+        TestContext wide(scene);
+        wide.fields["height.lower"] = egg_box(scene.grid, 4, 0.1e-6);
+        wide.load_value = loads[n];
+        given->run(wide);
+        CHECK(wide.scalar("hertz_half_width") == Approx(measured[n] / 2).epsilon(1e-15));
+        CHECK(wide.scalar("hertz_max_pressure") == Approx(2 * loads[n] / 3.4e-3 / (kPi * measured[n] / 2)).epsilon(1e-12));
+        CHECK(field_sum(wide.fields.at("macro_pressure"), scene.grid.cell_area()) == Approx(mesh).epsilon(1e-12));
+        CHECK(wide.scalar("implied_radius_correction") == Approx(fitted[n]).margin(0.05));
     }
 }
 
