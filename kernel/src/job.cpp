@@ -1,5 +1,6 @@
 #include "job.hpp"
 
+#include <malloc.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -439,6 +441,25 @@ json overrides_json(const std::vector<Override>& overrides) {
     return list;
 }
 
+// A point's process is short-lived and touches most of its memory once. Its heap gets a reserve
+// advised for transparent huge pages (where the system grants them on request, "madvise"), so that
+// one 2 MiB fault replaces 512 small ones, and keeps what is freed: fields then come from this
+// reserve instead of fresh mmaps of their own. On the VM of docs/performance.md a small fault costs
+// about 15 us, a 200 kB field 0.75 ms to touch: a quarter of an asperity evaluation.
+void prepare_point_heap() {
+    constexpr std::size_t kReserve = std::size_t{64} << 20, kHugePage = std::size_t{2} << 20;
+    mallopt(M_MMAP_THRESHOLD, 128 << 20);  // the reserve itself from the heap
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);    // freed memory stays in the heap
+    void* reserve = std::malloc(kReserve);
+    if (reserve != nullptr) {
+        const auto begin = (reinterpret_cast<std::uintptr_t>(reserve) + kHugePage - 1) & ~(kHugePage - 1);
+        const auto end = (reinterpret_cast<std::uintptr_t>(reserve) + kReserve) & ~(kHugePage - 1);
+        if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+        std::free(reserve);
+    }
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // larger blocks than the reserve are mapped on their own
+}
+
 // Runs `work` in a child process with `<folder>.partial` (created here) as its point folder; the
 // child's result comes back through a file in it. A child that crashes or calls exit() gives a
 // failed point whose message names what it was running (the shared activity buffer) and the
@@ -493,6 +514,7 @@ PointResult run_isolated(const fs::path& folder, const json& identity,
             process_role = static_cast<int>(Role::point_child);
             for (auto& child : live_children) child = 0;
             use_activity_buffer(shared);
+            prepare_point_heap();
             numerics::mark_shared_tables_inherited();
             const std::uint64_t inherited_wisdom = parent_wisdom;
             PointResult result;
