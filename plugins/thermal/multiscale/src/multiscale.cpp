@@ -3,8 +3,8 @@
 // on the summit tables of contact.asperity, with the Paper A kernels (numerics/flash_temperature,
 // numerics/moving_heat_source). See README.md.
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <numbers>
