@@ -37,6 +37,19 @@ TEST_CASE("shared tables: stored once, found, exported since the fork and read b
     CHECK(*find_shared_table("a") == std::vector<double>{1.0, 2.0, 3.0});
     CHECK(shared_tables_count() == 1);
     CHECK(shared_tables_doubles() == 3);
+    // find or compute: computed once
+    int computed = 0;
+    const auto compute = [&] {
+        ++computed;
+        return std::vector<double>{7.0};
+    };
+    CHECK(*shared_table("d", compute) == std::vector<double>{7.0});
+    CHECK(*shared_table("d", compute) == std::vector<double>{7.0});
+    CHECK(computed == 1);
+    CHECK(shared_table("a", compute) == a);
+    CHECK(computed == 1);
+    clear_shared_tables();
+    store_shared_table("a", {1.0, 2.0, 3.0});
 
     // what a point's process exports: only what it stored after the fork
     mark_shared_tables_inherited();

@@ -423,8 +423,7 @@ std::shared_ptr<const MovingHeatSourceKernel> MovingHeatSourceKernel::shared(con
                   body.diffusivity, body.heating_time, body.switch_off_time, quadrature.tolerance,
                   quadrature.max_panels);
     constexpr std::size_t kHeader = 8;  // first_x, count_x, count_y, two estimates, reached, panels, seconds
-    SharedTable table = find_shared_table(key);
-    if (!table) {
+    const SharedTable table = shared_table(key, [&] {
         const MovingHeatSourceKernel built(grid, body, quadrature);
         std::vector<double> values(kHeader + static_cast<std::size_t>(built.table_.size()));
         values[0] = built.first_x_;
@@ -436,8 +435,8 @@ std::shared_ptr<const MovingHeatSourceKernel> MovingHeatSourceKernel::shared(con
         values[6] = built.panels_;
         values[7] = built.build_seconds_;
         std::copy(built.table_.data(), built.table_.data() + built.table_.size(), values.begin() + kHeader);
-        table = store_shared_table(key, std::move(values));
-    }
+        return values;
+    });
     const std::vector<double>& values = *table;
     std::shared_ptr<MovingHeatSourceKernel> kernel(new MovingHeatSourceKernel());
     kernel->grid_ = grid;

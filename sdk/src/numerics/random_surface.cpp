@@ -130,11 +130,10 @@ Field shared_random_surface(const Grid& grid, const RandomSurfaceSpec& spec) {
                   grid.nx, grid.ny, grid.dx, grid.dy, static_cast<int>(spec.shape), spec.rq, spec.correlation_length_x,
                   spec.correlation_length_y, spec.hurst, spec.rolloff_wavelength, spec.short_cutoff_wavelength,
                   spec.long_cutoff_wavelength, static_cast<unsigned long long>(spec.seed));
-    SharedTable table = find_shared_table(key);
-    if (!table) {
+    const SharedTable table = shared_table(key, [&] {
         const Field field = random_surface(grid, spec);
-        table = store_shared_table(key, std::vector<double>(field.data(), field.data() + field.size()));
-    }
+        return std::vector<double>(field.data(), field.data() + field.size());
+    });
     return Eigen::Map<const Field>(table->data(), grid.nx, grid.ny);
 }
 

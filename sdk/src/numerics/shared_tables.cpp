@@ -51,6 +51,11 @@ SharedTable store_shared_table(const std::string& key, std::vector<double> value
     return insert(s, key, std::move(table), true);
 }
 
+SharedTable shared_table(const std::string& key, const std::function<std::vector<double>()>& compute) {
+    if (SharedTable found = find_shared_table(key)) return found;
+    return store_shared_table(key, compute());  // computed outside the lock; equal keys give equal tables
+}
+
 bool export_new_shared_tables(const std::string& path) {
     Store& s = store();
     std::lock_guard lock(s.mutex);

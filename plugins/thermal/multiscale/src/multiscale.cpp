@@ -85,8 +85,7 @@ std::shared_ptr<const numerics::ChebyshevInterpolant2D> self_heating_patch(doubl
                   "thermal.multiscale hertz centre rise: s %.17g, m %d, tolerance %.17g, patch %d %d of %d x %d "
                   "nodes",
                   speed_ratio, subdivisions, tolerance, ratio_patch, fourier_patch, kRatioNodes, kFourierNodes);
-    numerics::SharedTable table = numerics::find_shared_table(key);
-    if (!table) {
+    const numerics::SharedTable table = numerics::shared_table(key, [&] {
         const Eigen::VectorXd log_ratio = numerics::ChebyshevInterpolant2D::nodes(u0, u1, kRatioNodes);
         const Eigen::VectorXd log_fourier = numerics::ChebyshevInterpolant2D::nodes(v0, v1, kFourierNodes);
         std::vector<double> values(static_cast<std::size_t>(kRatioNodes * kFourierNodes));
@@ -99,8 +98,8 @@ std::shared_ptr<const numerics::ChebyshevInterpolant2D> self_heating_patch(doubl
                 values[static_cast<std::size_t>(a + kRatioNodes * b)] =
                     std::log(hertz_centre_rise(1.0, std::exp(log_ratio[a]), body, subdivisions, tolerance, work));
             }
-        table = numerics::store_shared_table(key, std::move(values));
-    }
+        return values;
+    });
     const Eigen::Map<const Eigen::MatrixXd> values(table->data(), kRatioNodes, kFourierNodes);
     return std::make_shared<const numerics::ChebyshevInterpolant2D>(values, u0, u1, v0, v1);
 }

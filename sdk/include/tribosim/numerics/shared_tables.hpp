@@ -13,6 +13,7 @@
 // is thread-safe; it holds at most kSharedTablesCapacity doubles in all (beyond that a table is
 // returned but not kept).
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ SharedTable find_shared_table(const std::string& key);
 // Stores `values` under `key` and returns the stored table; when the key is already present its
 // table is returned and `values` dropped (equal keys mean equal values).
 SharedTable store_shared_table(const std::string& key, std::vector<double> values);
+
+// The table under `key`; when there is none, `compute()` gives it and it is stored.
+SharedTable shared_table(const std::string& key, const std::function<std::vector<double>()>& compute);
 
 // Writes the tables stored by this process since it was forked (or started) to `path`; writes
 // nothing and returns true when there are none. False when the file cannot be written.
